@@ -16,21 +16,59 @@ version = release
 extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
+    "sphinx.ext.intersphinx",
     "sphinx.ext.mathjax",
     "sphinx.ext.viewcode",
     "numpydoc",
+    # MathJax served from the built site, not from a CDN: the docs read offline
+    "sphinx-mathjax-offline",
 ]
 
-# No network in CI: no intersphinx.
-autosummary_generate = True
+# Every cross-reference must resolve (CI also passes -n): a broken link is an
+# error, not a silent plain-text fallback.
+nitpicky = True
+
+# The API pages' stub files are committed (docs/reference, docs/cfd/reference)
+# so that a build never writes into the source tree; regenerate them with
+# ``python docs/make_stubs.py`` after adding a public name (a missing stub is
+# a build warning, hence an error in CI).
+autosummary_generate = False
 autodoc_typehints = "none"
+autodoc_default_options = {"member-order": "bysource"}
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
 numpydoc_validation_checks: set[str] = set()
 
+# Intersphinx without the network: the inventories are committed under
+# docs/_inventories (their origin and versions are in the README there), and
+# each one is paired with the documentation of the version it describes, so
+# every link lands on the page the inventory names.
+_INV = os.path.join(os.path.dirname(os.path.abspath(__file__)), "_inventories")
+intersphinx_mapping = {
+    "python": ("https://docs.python.org/3.6/", os.path.join(_INV, "python.inv")),
+    "numpy": ("https://docs.scipy.org/doc/numpy-1.13.0/", os.path.join(_INV, "numpy.inv")),
+    "scipy": (
+        "https://docs.scipy.org/doc/scipy-1.0.0/reference/",
+        os.path.join(_INV, "scipy.inv"),
+    ),
+    "pandas": (
+        "https://pandas.pydata.org/pandas-docs/version/0.22.0/",
+        os.path.join(_INV, "pandas.inv"),
+    ),
+    "matplotlib": ("https://matplotlib.org/2.1.1/", os.path.join(_INV, "matplotlib.inv")),
+}
+
+# Names that no committed inventory holds: CasADi publishes no Sphinx
+# inventory, and the optional dependencies (pyarrow, dask, tqdm, numba,
+# xarray) are not linked. Each entry is a target nitpicky may leave unresolved.
+nitpick_ignore_regex = [
+    (r"py:.*", r"casadi(\..*)?"),
+    (r"py:.*", r"(pyarrow|dask|distributed|tqdm|numba|xarray|threadpoolctl)(\..*)?"),
+]
+
 templates_path = ["_templates"]
-exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
+exclude_patterns = ["_build", "_inventories", "Thumbs.db", ".DS_Store"]
 
 html_theme = "pydata_sphinx_theme"
 html_title = "nhswim"
@@ -44,13 +82,108 @@ mathjax3_config = {"tex": {"macros": {"dd": r"\mathrm{d}"}}}
 
 # --- generated content -------------------------------------------------------
 # The theory page shows the equations as the package prints them and the
-# gallery shows the studies' figures: both are produced here, at build time,
-# by the package itself, so the pages can never drift from the code.
+# gallery shows the studies' figures: both are produced at build time by the
+# package itself, so the pages cannot drift from the code. They are written
+# into the build folder, never into the source tree; pages name them through
+# the ``{generated}`` prefix, which is replaced by the relative path to that
+# folder when a page is read.
+#
+# Each study is cached: it reruns only when its key changes (the study's
+# script, the package's version and code (docstrings aside), the committed data the
+# studies read, and the keys of the studies it reads from). Force a rerun of
+# every study with ``NHSWIM_DOCS_RERUN=1``; put the folder elsewhere (to share
+# it between build folders) with ``NHSWIM_DOCS_CACHE=DIR``.
+import contextlib  # noqa: E402
+import hashlib  # noqa: E402
+import io  # noqa: E402
+import json  # noqa: E402
+import time  # noqa: E402
+
 _HERE = os.path.dirname(os.path.abspath(__file__))
-_GENERATED = os.path.join(_HERE, "generated")
+_ROOT = os.path.dirname(_HERE)
+
+#: the studies in the order they run, each with the studies whose output it reads
+_STUDIES: dict[str, tuple[str, ...]] = {
+    "varied_a_xdot_full": (),
+    "varied_a_lambda_ss": (),
+    "thrust_vs_stroke": (),
+    "varied_a_theta_ss": (),
+    "frequency_response": (),
+    "hb_accuracy": (),
+    "chain_phase_lag": (),
+    "free_vs_slot_head": (),
+    "optimal_gait": (),
+    "validation_fig7": (),
+    "validation_fig8_9": (),
+    "validation_figA1": (),
+    "validation_fig10": (),
+    "validation_table2": (),
+    "validation_summary": (
+        "validation_fig7",
+        "validation_fig8_9",
+        "validation_figA1",
+        "validation_fig10",
+        "validation_table2",
+    ),
+    "cfd_convergence": (),
+}
+#: committed data that studies read (hashed into every key)
+_DATA_DIRS = ("docs/validation/_static", "docs/cfd/_static")
 
 
-def _write_equations() -> None:
+def _generated_dir(app) -> str:
+    return os.environ.get("NHSWIM_DOCS_CACHE") or os.path.join(app.doctreedir, "nhswim-generated")
+
+
+def _tree_digest(root: str, suffixes: tuple[str, ...]) -> str:
+    h = hashlib.sha256()
+    for base, dirs, files in sorted(os.walk(root)):
+        dirs.sort()
+        for name in sorted(files):
+            if name.endswith(suffixes):
+                path = os.path.join(base, name)
+                h.update(os.path.relpath(path, root).encode())
+                with open(path, "rb") as fh:
+                    h.update(hashlib.sha256(fh.read()).digest())
+    return h.hexdigest()
+
+
+def _code_digest(package_dir: str) -> str:
+    """Digest of the package's code with docstrings left out.
+
+    A docstring edit does not change what a study computes, so it does not
+    make the studies rerun; any change to the code does.
+    """
+    import ast
+
+    h = hashlib.sha256()
+    for base, dirs, files in sorted(os.walk(package_dir)):
+        dirs.sort()
+        for name in sorted(f for f in files if f.endswith(".py")):
+            path = os.path.join(base, name)
+            with open(path, "rb") as fh:
+                tree = ast.parse(fh.read())
+            for node in ast.walk(tree):
+                body = getattr(node, "body", None)
+                if (
+                    isinstance(body, list)
+                    and body
+                    and isinstance(body[0], ast.Expr)
+                    and isinstance(body[0].value, ast.Constant)
+                    and isinstance(body[0].value.value, str)
+                ):
+                    body[0] = ast.Pass()
+            h.update(os.path.relpath(path, package_dir).encode())
+            h.update(ast.dump(tree).encode())
+    return h.hexdigest()
+
+
+def _file_digest(path: str) -> str:
+    with open(path, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()
+
+
+def _write_equations(gen: str) -> None:
     from nhswim import Params, SlotCarModel
 
     model = SlotCarModel(Params.table1())
@@ -61,7 +194,7 @@ def _write_equations() -> None:
         "equations_cubic.txt": str(model.truncated().equations()),
     }
     for name, text in blocks.items():
-        with open(os.path.join(_GENERATED, name), "w") as fh:
+        with open(os.path.join(gen, name), "w") as fh:
             if name.endswith(".tex"):
                 body = "\n".join("   " + line for line in text.splitlines())
                 fh.write(".. math::\n\n   \\begin{aligned}\n" + body + "\n   \\end{aligned}\n")
@@ -70,37 +203,80 @@ def _write_equations() -> None:
                 fh.write("\n".join("   " + line for line in text.splitlines()) + "\n")
 
 
-def _run_studies() -> None:
+def _run_studies(gen: str) -> None:
     import runpy
 
-    out = os.path.join(_GENERATED, "studies")
-    for script in (
-        "varied_a_xdot_full",
-        "varied_a_lambda_ss",
-        "thrust_vs_stroke",
-        "varied_a_theta_ss",
-        "frequency_response",
-        "hb_accuracy",
-        "chain_phase_lag",
-        "free_vs_slot_head",
-        "optimal_gait",
-        "validation_fig7",
-        "validation_fig8_9",
-        "validation_figA1",
-        "validation_fig10",
-        "validation_table2",
-        "validation_summary",
-        "cfd_convergence",
-    ):
-        path = os.path.join(_HERE, "..", "studies", f"{script}.py")
-        runpy.run_path(path, run_name="nhswim_docs")["run"](out)
+    import nhswim
+    from sphinx.util import logging
+
+    log = logging.getLogger("nhswim.docs")
+    out = os.path.join(gen, "studies")
+    cache = os.path.join(gen, "cache")
+    os.makedirs(out, exist_ok=True)
+    os.makedirs(cache, exist_ok=True)
+    common = hashlib.sha256()
+    common.update(nhswim.__version__.encode())
+    common.update(_code_digest(os.path.dirname(nhswim.__file__)).encode())
+    for d in _DATA_DIRS:
+        common.update(_tree_digest(os.path.join(_ROOT, d), (".csv", ".json")).encode())
+    rerun = os.environ.get("NHSWIM_DOCS_RERUN", "") not in ("", "0")
+    keys: dict[str, str] = {}
+    for study, deps in _STUDIES.items():
+        script = os.path.join(_ROOT, "studies", f"{study}.py")
+        h = hashlib.sha256(common.digest())
+        h.update(_file_digest(script).encode())
+        for dep in deps:
+            h.update(keys[dep].encode())
+        keys[study] = h.hexdigest()
+        record_path = os.path.join(cache, f"{study}.json")
+        if not rerun and os.path.exists(record_path):
+            with open(record_path) as fh:
+                record = json.load(fh)
+            files = record.get("files", {})
+            if record.get("key") == keys[study] and all(
+                os.path.exists(os.path.join(out, f)) and _file_digest(os.path.join(out, f)) == d
+                for f, d in files.items()
+            ):
+                log.info("nhswim docs: study %s is up to date (cached)", study)
+                continue
+        before = {f: os.stat(os.path.join(out, f)).st_mtime_ns for f in os.listdir(out)}
+        start = time.perf_counter()
+        printed = io.StringIO()
+        with contextlib.redirect_stdout(printed):
+            runpy.run_path(script, run_name="nhswim_docs")["run"](out)
+        written = sorted(
+            f
+            for f in os.listdir(out)
+            if before.get(f) != os.stat(os.path.join(out, f)).st_mtime_ns
+        )
+        with open(os.path.join(cache, f"{study}.log"), "w") as fh:
+            fh.write(printed.getvalue())
+        record = {
+            "key": keys[study],
+            "files": {f: _file_digest(os.path.join(out, f)) for f in written},
+        }
+        tmp = record_path + ".tmp"
+        with open(tmp, "w") as fh:
+            json.dump(record, fh, indent=1)
+        os.replace(tmp, record_path)
+        log.info("nhswim docs: study %s ran in %.1f s", study, time.perf_counter() - start)
 
 
 def _generate(app) -> None:
-    os.makedirs(_GENERATED, exist_ok=True)
-    _write_equations()
-    _run_studies()
+    gen = _generated_dir(app)
+    os.makedirs(gen, exist_ok=True)
+    _write_equations(gen)
+    _run_studies(gen)
+
+
+def _point_at_generated(app, docname: str, source: list[str]) -> None:
+    """Replace ``{generated}`` by the path from the page to the generated folder."""
+    if "{generated}" in source[0]:
+        page_dir = os.path.dirname(os.path.join(app.srcdir, docname))
+        rel = os.path.relpath(_generated_dir(app), page_dir).replace(os.sep, "/")
+        source[0] = source[0].replace("{generated}", rel)
 
 
 def setup(app):
     app.connect("builder-inited", _generate)
+    app.connect("source-read", _point_at_generated)
