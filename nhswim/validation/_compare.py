@@ -63,6 +63,34 @@ def first_harmonic(y: np.ndarray, phase: np.ndarray) -> complex:
         Samples over one period.
     phase : array_like
         Their phases in ``[0, 1)``, uniformly spaced.
+
+    Returns
+    -------
+    complex
+        ``c = 2 <y exp(-2 pi i s)>``: ``|c|`` is the amplitude of the first
+        harmonic (units of ``y``), ``arg c`` its phase (rad).
+
+    See Also
+    --------
+    nhswim.validation.waveform_metrics : The metrics built on these coefficients.
+
+    Examples
+    --------
+    ``y = A cos(2 pi s + p)`` has ``c = A exp(i p)``; a constant and a second
+    harmonic do not contribute:
+
+    >>> import numpy as np
+    >>> s = np.arange(64) / 64
+    >>> y = 0.3 * np.cos(2 * np.pi * s + 0.7) + 1.5 + 0.1 * np.sin(4 * np.pi * s)
+    >>> c = first_harmonic(y, s)
+    >>> round(abs(c), 6), round(float(np.angle(c)), 6)
+    (0.3, 0.7)
+
+    ``sin(2 pi s) = Re(-i exp(2 pi i s))``:
+
+    >>> c = first_harmonic(np.sin(2 * np.pi * s), s)
+    >>> round(c.real, 6) + 0.0, round(c.imag, 6)
+    (0.0, -1.0)
     """
     y = np.asarray(y, float)
     s = np.asarray(phase, float)
@@ -86,6 +114,33 @@ def waveform_metrics(model: np.ndarray, cfd: np.ndarray, phase: np.ndarray) -> d
         positive when the model leads), ``rms`` (over the CFD's half
         peak-to-peak amplitude), ``amplitude_cfd`` and ``amplitude_model``
         (half peak-to-peak), ``mean_cfd`` and ``mean_model``.
+
+    Raises
+    ------
+    ValueError
+        When the CFD curve is constant over the period.
+
+    See Also
+    --------
+    nhswim.validation.first_harmonic : The first harmonics compared here.
+    nhswim.validation.compare_run : These metrics for ``theta`` and ``F_n`` of a run.
+
+    Examples
+    --------
+    The model ``1.1 sin(2 pi s + 0.2)`` against the CFD ``sin(2 pi s)``: the
+    model leads by 0.2 rad, and the difference, a sinusoid of amplitude
+    ``|1.1 exp(0.2 i) - 1|``, has the RMS ``|1.1 exp(0.2 i) - 1| / sqrt(2)``:
+
+    >>> import numpy as np
+    >>> s = np.arange(64) / 64
+    >>> m = waveform_metrics(1.1 * np.sin(2 * np.pi * s + 0.2), np.sin(2 * np.pi * s), s)
+    >>> round(m["amplitude_ratio"], 6), round(m["phase_difference"], 6)
+    (1.1, 0.2)
+    >>> import cmath
+    >>> round(m["rms"], 6), round(abs(1.1 * cmath.exp(0.2j) - 1) / 2**0.5, 6)
+    (0.164094, 0.164094)
+    >>> m["amplitude_cfd"]
+    1.0
     """
     m, c = np.asarray(model, float), np.asarray(cfd, float)
     cm, cc = first_harmonic(m, phase), first_harmonic(c, phase)
@@ -108,6 +163,47 @@ def model_params(run: CfdRun) -> Params:
 
     The initial drag is the Blasius law on the run's fin (chord ``L_f``) at
     its viscosity, the calibration's starting point.
+
+    Parameters
+    ----------
+    run : CfdRun
+        The CFD run: its body lengths, stroke period and amplitude, fin
+        chord and viscosity are used.
+
+    Returns
+    -------
+    nhswim.Params
+        :meth:`nhswim.Params.cfd_matched` with ``l1 = L1/2``, ``l2 = L2/2``
+        (in ``L``), ``a`` (rad), ``omega = 2 pi / T`` and the Blasius
+        ``drag = 1.328 sqrt(nu L_f)`` (``rho = 1``).
+
+    See Also
+    --------
+    nhswim.validation.calibrated_model : Calibrates the drag of these parameters.
+    nhswim.blasius_drag_coefficient : The initial drag.
+    nhswim.Params : The parameters returned.
+
+    Examples
+    --------
+    The Table 2 baseline (``T = 1``, ``a = 0.2``, fin chord ``L_f = 0.5 L2``):
+
+    >>> import math
+    >>> from pathlib import Path
+    >>> import numpy as np
+    >>> import pandas as pd
+    >>> from nhswim.validation import CfdRun
+    >>> s = np.arange(32) / 32
+    >>> phase = pd.DataFrame({"phase": s, "theta": 0.07 * np.sin(2 * np.pi * s),
+    ...                       "F_n": 0.01 * np.cos(2 * np.pi * s)})
+    >>> run = CfdRun(folder=Path("run"), case="case4_t10_a02_re3", resolution="coarse",
+    ...              source="swim.json", period=1.0, amplitude=0.2, fin_length=0.5,
+    ...              fin_leading_edge=0.5, nu=2.566e-5, steady=True, periods_run=40,
+    ...              numbers={"U_s": 0.238}, phase=phase)
+    >>> p = model_params(run)
+    >>> p.l1, p.l2, p.a, round(p.omega, 6)
+    (0.3335, 0.1665, 0.2, 6.283185)
+    >>> round(p.drag, 8), round(1.328 * math.sqrt(2.566e-5 * 0.1665), 8)
+    (0.00274494, 0.00274494)
     """
     chord = run.fin_chord
     return Params.cfd_matched(
@@ -160,6 +256,30 @@ def calibrated_model(
     -------
     (SlotCarModel, PeriodicOrbit, float)
         The calibrated model, its orbit and ``|U_s - target| / target``.
+
+    Raises
+    ------
+    ValueError
+        When ``target_speed`` is not positive, or is not reached for any
+        drag within 12 decades of the starting guess.
+
+    See Also
+    --------
+    nhswim.calibrate_drag : The search at the default knife edge.
+    nhswim.validation.model_params : The parameters of a CFD run.
+    nhswim.validation.compare_run : Calibrates to a run and compares the waveforms.
+
+    Examples
+    --------
+    The speed of the model at ``drag = 0.01`` as the target: the calibration
+    from a guess three times too small finds that drag again.
+
+    >>> from nhswim import Params, SlotCarModel, periodic_orbit
+    >>> p = Params.cfd_matched(drag=0.01)
+    >>> target = periodic_orbit(SlotCarModel(p), floquet=None).U_s
+    >>> model, orbit, err = calibrated_model(p.replace(drag=0.003), target)
+    >>> round(model.params.drag, 6), round(orbit.U_s / target, 6), err < 1e-8
+    (0.01, 1.0, True)
     """
     if fin_position == MID_BODY_2:
         cal = calibrate_drag(params, target_speed, rtol=rtol, elements=elements, degree=degree)
@@ -222,6 +342,30 @@ class Comparison:
     curves : pandas.DataFrame
         ``phase``, ``theta_cfd``, ``theta_model``, ``F_n_cfd``,
         ``F_n_model`` over the period.
+
+    See Also
+    --------
+    nhswim.validation.compare_run : Makes a comparison.
+    nhswim.validation.validate : The rows of several comparisons as a table.
+    nhswim.validation.comparison_figure : Plots the curves.
+
+    Examples
+    --------
+    A synthetic run (the model's own orbit as the "CFD") compared with the
+    model: the two curves coincide.
+
+    >>> import tempfile
+    >>> from nhswim.validation import compare_run, write_synthetic_run
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     _ = write_synthetic_run(folder, samples=64)
+    ...     comp = compare_run(folder)
+    >>> list(comp.curves.columns), len(comp.curves)
+    (['phase', 'theta_cfd', 'theta_model', 'F_n_cfd', 'F_n_model'], 64)
+    >>> c = comp.curves
+    >>> bool((c["theta_model"] - c["theta_cfd"]).abs().max() < 1e-8)
+    True
+    >>> comp.row["case"], comp.row["variant"]
+    ('case4_t10_a02_re3', 'mid body 2')
     """
 
     row: dict
@@ -261,6 +405,37 @@ def compare_run(
     Returns
     -------
     Comparison
+
+    Raises
+    ------
+    ValueError
+        When ``speed`` is not allowed, the run has no such positive CFD
+        speed, or a ``"measured"`` position is missing from the run.
+
+    See Also
+    --------
+    nhswim.validation.read_run : Reads the run folder.
+    nhswim.validation.calibrated_model : The drag calibration.
+    nhswim.validation.waveform_metrics : The metrics of each quantity.
+    nhswim.validation.validate : Compares several runs.
+
+    Examples
+    --------
+    A synthetic run written from the model at ``drag = 0.02``: the comparison
+    must recover that drag, amplitude ratio 1, phase difference 0 and RMS
+    difference 0.
+
+    >>> import tempfile
+    >>> from nhswim.validation import write_synthetic_run
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     _ = write_synthetic_run(folder, drag=0.02, samples=64)
+    ...     row = compare_run(folder).row
+    >>> row["variant"], round(row["drag"], 6), row["calibration_error"] < 1e-8
+    ('mid body 2', 0.02, True)
+    >>> round(row["theta_amplitude_ratio"], 6), round(row["F_n_amplitude_ratio"], 6)
+    (1.0, 1.0)
+    >>> abs(row["theta_phase_difference"]) < 1e-6, row["theta_rms"] < 1e-6
+    (True, True)
     """
     if not isinstance(run, CfdRun):
         run = read_run(run)
@@ -368,6 +543,32 @@ def validate(
     -------
     pandas.DataFrame
         The rows of :attr:`Comparison.row`.
+
+    Raises
+    ------
+    ValueError
+        When ``folders`` is empty or a folder is no readable run.
+
+    See Also
+    --------
+    nhswim.validation.compare_run : One row of the table.
+    nhswim.validation.fit_drag_law : Fits a drag law to the calibrated drags.
+
+    Examples
+    --------
+    A synthetic run written from the model at ``drag = 0.02``: one row, in
+    which the calibration finds that drag again (with ``sensitivity=True``,
+    three rows per run).
+
+    >>> import tempfile
+    >>> from nhswim.validation import write_synthetic_run
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     _ = write_synthetic_run(folder, drag=0.02, samples=32)
+    ...     table = validate([folder])
+    >>> len(table), table["variant"].tolist(), table["drag"].round(6).tolist()
+    (1, ['mid body 2'], [0.02])
+    >>> table[["theta_amplitude_ratio", "F_n_amplitude_ratio"]].round(6).values.tolist()
+    [[1.0, 1.0]]
     """
     runs: Sequence[CfdRun] = [f if isinstance(f, CfdRun) else read_run(f) for f in folders]
     if not runs:

@@ -66,6 +66,34 @@ class CfdRun:
         columns (``theta``, ``F_n``, ``U``, ``L_NH``, ``L_cp``...).
     L1, L2 : float
         Body lengths (the CFD's defaults, ``L1 + L2 = 1``).
+
+    See Also
+    --------
+    nhswim.validation.read_run : Reads a run folder into a CfdRun.
+    nhswim.validation.compare_run : Compares the model with a run.
+    nhswim.validation.model_params : The model's parameters for a run.
+
+    Examples
+    --------
+    A run made by hand (usually :func:`~nhswim.validation.read_run` makes
+    it): the fin chord of the Table 2 baseline is ``L_f = 0.5 L2``, and a
+    swim number the run lacks is NaN.
+
+    >>> import math
+    >>> from pathlib import Path
+    >>> import numpy as np
+    >>> import pandas as pd
+    >>> s = np.arange(32) / 32
+    >>> phase = pd.DataFrame({"phase": s, "theta": 0.07 * np.sin(2 * np.pi * s),
+    ...                       "F_n": 0.01 * np.cos(2 * np.pi * s)})
+    >>> run = CfdRun(folder=Path("run"), case="case4_t10_a02_re3", resolution="coarse",
+    ...              source="swim.json", period=1.0, amplitude=0.2, fin_length=0.5,
+    ...              fin_leading_edge=0.5, nu=2.566e-5, steady=True, periods_run=40,
+    ...              numbers={"U_s": 0.238, "St": 0.58}, phase=phase)
+    >>> run.U_s, round(run.fin_chord, 6), run.number("St")
+    (0.238, 0.1665, 0.58)
+    >>> math.isnan(run.number("Re_L"))
+    True
     """
 
     folder: Path
@@ -123,6 +151,42 @@ def read_run(folder: str | Path) -> CfdRun:
     ValueError
         When the folder is missing, is no slot-car run (no ``config.json``
         naming a Table 2 case), or has no complete period yet.
+
+    See Also
+    --------
+    nhswim.validation.CfdRun : The run read.
+    nhswim.validation.write_synthetic_run : Writes a run folder from the model.
+    nhswim.validation.export_summary : Writes the small files of a run.
+    nhswim.cfd.analyse_series : Analyses the series of an unfinished run.
+
+    Examples
+    --------
+    A synthetic run folder (the model's periodic orbit at ``drag = 0.01``)
+    read back: the case's stroke (``T = 1``, ``a = 0.2`` rad), the speed
+    it was written with and 64 uniform phases.
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from nhswim.validation import write_synthetic_run
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     info = write_synthetic_run(folder, samples=64, series_periods=2)
+    ...     run = read_run(folder)
+    ...     # the layout of a run still under way: only its per-step series
+    ...     (Path(folder) / "phase.csv").unlink()
+    ...     (Path(folder) / "swim.json").unlink()
+    ...     unfinished = read_run(folder)
+    >>> run.case, run.source, run.steady, run.period, run.amplitude
+    ('case4_t10_a02_re3', 'swim.json', True, 1.0, 0.2)
+    >>> round(run.U_s, 6), round(info["U_s"], 6), len(run.phase), float(run.phase["phase"][1])
+    (0.22351, 0.22351, 64, 0.015625)
+
+    The unfinished run's last complete period, analysed from its series,
+    has the same mean speed; it is flagged as not steady:
+
+    >>> unfinished.source, unfinished.steady, unfinished.periods_run
+    ('series.csv', False, 2)
+    >>> round(unfinished.U_s, 6)
+    0.22351
     """
     from nhswim.cfd import slotcar_case
 

@@ -70,6 +70,36 @@ def write_synthetic_run(
     -------
     dict
         ``params`` (the model's :class:`~nhswim.Params`), ``U_s``, ``folder``.
+
+    See Also
+    --------
+    nhswim.validation.read_run : Reads the folder back.
+    nhswim.validation.compare_run : Must find the model again in it.
+    nhswim.periodic_orbit : The orbit written.
+
+    Examples
+    --------
+    The baseline case at ``drag = 0.01``: the files of a finished run; the
+    stroke column is the imposed ``phi = a sin(2 pi s)`` with ``a = 0.2``
+    rad, and the mean of the speed samples is the orbit's ``U_s``.
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import numpy as np
+    >>> import pandas as pd
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     info = write_synthetic_run(folder, samples=64)
+    ...     files = sorted(p.name for p in Path(folder).iterdir())
+    ...     phase = pd.read_csv(Path(folder) / "phase.csv")
+    >>> files
+    ['config.json', 'phase.csv', 'swim.json']
+    >>> info["params"].drag, len(phase)
+    (0.01, 64)
+    >>> s = phase["phase"].to_numpy()
+    >>> bool(np.abs(phase["phi"] - 0.2 * np.sin(2 * np.pi * s)).max() < 1e-9)
+    True
+    >>> round(float(phase["U"].mean()), 6), round(info["U_s"], 6)
+    (0.22351, 0.22351)
     """
     from nhswim.cfd import slotcar_case, slotcar_config
 
