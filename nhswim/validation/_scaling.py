@@ -63,12 +63,29 @@ def re_st_families(case: str) -> list[str]:
 
     Only Case 4 rows form families; ``case4_t10_a02_re3`` belongs to all three.
 
+    Parameters
+    ----------
+    case : str
+        Table 2 case name.
+
+    Returns
+    -------
+    list of str
+        ``"nu"`` (viscosity varied), ``"T"`` (stroke period varied), ``"a"``
+        (amplitude varied), in that order; empty for a case in no family.
+
+    See Also
+    --------
+    nhswim.validation.re_st_fit : Fits the power law per family.
+
     Examples
     --------
     >>> re_st_families("case4_t20_a02_re3")
     ['T']
     >>> re_st_families("case4_t10_a02_re3")
     ['nu', 'T', 'a']
+    >>> re_st_families("case1")
+    []
     """
     parts = case.split("_")
     if len(parts) != 4 or parts[0] != "case4":
@@ -107,6 +124,38 @@ def re_st_fit(
         with two cases: no degree of freedom left), ``stderr``, ``C``,
         ``r2``, ``alpha_laminar_gazzola`` (0.25, for comparison) and
         ``cases``.
+
+    Raises
+    ------
+    ValueError
+        When ``confidence`` is out of range, a column is missing, a value of
+        a family is not positive or all ``Re_L`` of a family are equal.
+
+    See Also
+    --------
+    nhswim.validation.re_st_families : Which families a case belongs to.
+    nhswim.validation.re_st_figure : Plots the fits.
+    nhswim.validation.numbers_table : The runs' ``Re_L`` and ``St``.
+
+    Examples
+    --------
+    The stroke-period family with ``St = 3 Re_L^(-1/4)`` exactly: the fit
+    returns the exponent and the prefactor (the baseline's single row in the
+    other two families fits nothing there).
+
+    >>> import pandas as pd
+    >>> cases = ["case4_t05_a02_re3", "case4_t10_a02_re3",
+    ...          "case4_t20_a02_re3", "case4_t40_a02_re3"]
+    >>> re_l = [16000.0, 9000.0, 5000.0, 2800.0]
+    >>> table = pd.DataFrame({"case": cases, "Re_L": re_l,
+    ...                       "St": [3.0 * r**-0.25 for r in re_l]})
+    >>> fit = re_st_fit(table)
+    >>> fit["family"].tolist(), fit["varied"].tolist(), fit["n"].tolist()
+    (['T'], ['period'], [4])
+    >>> fit[["alpha", "C", "r2"]].round(6).values.tolist()
+    [[0.25, 3.0, 1.0]]
+    >>> fit[["alpha_low", "alpha_high"]].round(6).values.tolist()
+    [[0.25, 0.25]]
     """
     if not 0 < confidence < 1:
         raise ValueError(f"confidence = {confidence!r} is out of range: must be in (0, 1)")
@@ -168,6 +217,30 @@ class DragLaw:
         Skin-friction prefactor (1.328 for Blasius on both faces).
     k_p : float
         Pressure-drag coefficient per unit chord (0: friction only).
+
+    See Also
+    --------
+    nhswim.validation.fit_drag_law : Fits a law to calibrated drags.
+    nhswim.validation.predict_speed : The model's speed under a law.
+    nhswim.blasius_drag_coefficient : The friction term alone.
+
+    Examples
+    --------
+    With ``k_f = 1.328`` and no pressure term the law is the Blasius
+    coefficient of the fin (chord ``c``, ``rho = 1``); the pressure term
+    adds ``k_p c sqrt(U)``:
+
+    >>> import math
+    >>> from nhswim import blasius_drag_coefficient
+    >>> nu, c = 2.566e-5, 0.1665
+    >>> law = DragLaw(1.328)
+    >>> round(law(nu, c, 0.2), 8), round(blasius_drag_coefficient(rho=1.0, A_f=c, nu=nu, L=c), 8)
+    (0.00274494, 0.00274494)
+    >>> law = DragLaw(1.328, 0.02)
+    >>> round(law(nu, c, 0.25) - law(nu, c, 0.0), 8), round(0.02 * c * math.sqrt(0.25), 8)
+    (0.001665, 0.001665)
+    >>> law
+    DragLaw(k_f=1.328, k_p=0.02)
     """
 
     def __init__(self, k_f: float, k_p: float = 0.0) -> None:
@@ -202,6 +275,33 @@ def fit_drag_law(table: pd.DataFrame, *, pressure: bool = True) -> DragLaw:
     -------
     DragLaw
         Minimising the squared relative error of ``b`` over the cases.
+
+    Raises
+    ------
+    ValueError
+        When a column is missing or there are fewer cases than coefficients.
+
+    See Also
+    --------
+    nhswim.validation.DragLaw : The law fitted.
+    nhswim.validation.drag_law_leave_one_out : Tests the law's predictions.
+    nhswim.validation.validate : The calibrated drags.
+
+    Examples
+    --------
+    Three cases whose drags follow ``k_f = 1.5``, ``k_p = 0.03`` exactly: the
+    fit returns those coefficients.
+
+    >>> import pandas as pd
+    >>> true = DragLaw(1.5, 0.03)
+    >>> table = pd.DataFrame({"nu": [1e-5, 2.6e-5, 5e-5], "fin_chord": [0.1665, 0.1665, 0.333],
+    ...                       "U_s_cfd": [0.30, 0.24, 0.15]})
+    >>> table["drag"] = [true(*r) for r in table[["nu", "fin_chord", "U_s_cfd"]].values]
+    >>> law = fit_drag_law(table)
+    >>> round(law.k_f, 6), round(law.k_p, 6)
+    (1.5, 0.03)
+    >>> round(fit_drag_law(table, pressure=False).k_p, 6)
+    0.0
     """
     _need(table, ("nu", "fin_chord", "U_s_cfd", "drag"))
     b = table["drag"].to_numpy(float)
@@ -220,6 +320,36 @@ def model_speed(row: dict, drag: float) -> float:
 
     ``row`` needs ``T``, ``a`` (the case's stroke) and the CFD geometry of
     :func:`~nhswim.validation.model_params` (Table 1 lengths, CFD mass).
+
+    Parameters
+    ----------
+    row : dict
+        A case row with ``T`` (stroke period) and ``a`` (stroke amplitude,
+        rad).
+    drag : float
+        The model's drag coefficient ``b`` (> 0).
+
+    Returns
+    -------
+    float
+        Mean speed ``U_s`` of the periodic orbit, ``L/T``.
+
+    See Also
+    --------
+    nhswim.validation.predict_speed : Solves ``U = U_model(b(U))``.
+    nhswim.periodic_orbit : The orbit whose mean speed this is.
+
+    Examples
+    --------
+    When the drag ``b U^(3/2)`` balances a thrust that does not depend on
+    the speed, ``U_s`` scales as ``b^(-2/3)``: eight times the drag, a
+    quarter of the speed.
+
+    >>> row = {"T": 1.0, "a": 0.2}
+    >>> round(model_speed(row, 0.01), 4)
+    0.2235
+    >>> f"{model_speed(row, 0.08) / model_speed(row, 0.01):.2f}"
+    '0.25'
     """
     from nhswim.model import Params, SlotCarModel
     from nhswim.steady import periodic_orbit
@@ -242,6 +372,57 @@ def predict_speed(
     The map ``U -> U_model(b(U))`` contracts (the drag law's ``sqrt(U)``
     dependence is weak against the speed's ``b^(-2/3)``), so plain fixed-point
     iteration converges.
+
+    Parameters
+    ----------
+    row : dict
+        The case: ``nu``, ``fin_chord`` and what ``speed_of_drag`` needs
+        (``T`` and ``a`` for :func:`~nhswim.validation.model_speed`).
+    law : DragLaw
+        The drag law.
+    speed_of_drag : callable
+        ``(row, b) -> U_s`` of the model (default
+        :func:`~nhswim.validation.model_speed`).
+    U0 : float, optional
+        Starting speed (default: the speed at the law's ``b(0)``).
+    rtol : float
+        Relative tolerance on ``U`` between two iterations.
+    max_iter : int
+        Most iterations.
+
+    Returns
+    -------
+    float
+        The predicted speed ``U``, ``L/T``.
+
+    Raises
+    ------
+    ValueError
+        When the law gives ``b <= 0`` or the iteration does not converge.
+
+    See Also
+    --------
+    nhswim.validation.model_speed : The default model speed.
+    nhswim.validation.DragLaw : The drag law.
+    nhswim.validation.drag_law_leave_one_out : Predictions without each case.
+
+    Examples
+    --------
+    A stand-in model with a fixed thrust ``q``, ``U = (q / b)^(2/3)``: the
+    prediction satisfies ``U^(3/2) b(U) = q``, and with a friction-only law
+    (``b`` independent of ``U``) it is ``(q / b)^(2/3)`` in closed form.
+
+    >>> law = DragLaw(1.328, 0.02)
+    >>> row = {"nu": 2.566e-5, "fin_chord": 0.1665}
+    >>> def speed(row, b):
+    ...     return (1e-3 / b) ** (2 / 3)
+    >>> U = predict_speed(row, law, speed_of_drag=speed, rtol=1e-12)
+    >>> round(U, 6), round(U**1.5 * law(row["nu"], row["fin_chord"], U), 9)
+    (0.354946, 0.001)
+    >>> b = DragLaw(1.328)(row["nu"], row["fin_chord"], 0.0)
+    >>> U = predict_speed(row, DragLaw(1.328), speed_of_drag=speed)
+    >>> round(U, 6), round((1e-3 / b) ** (2 / 3), 6)
+    (0.510087, 0.510087)
     """
     U = float(U0) if U0 is not None else speed_of_drag(row, law(row["nu"], row["fin_chord"], 0.0))
     for _ in range(max_iter):
@@ -281,6 +462,41 @@ def drag_law_leave_one_out(
         Per case: ``case``, ``U_s_cfd``, ``U_s_predicted`` (law fitted
         without that case), ``relative_error``, ``k_f``, ``k_p`` of that fit,
         and ``U_s_in_sample`` with the law fitted to all cases.
+
+    Raises
+    ------
+    ValueError
+        When a column is missing or there are too few cases (three with
+        the pressure term, two without).
+
+    See Also
+    --------
+    nhswim.validation.fit_drag_law : The fit left one case out of.
+    nhswim.validation.predict_speed : Each prediction.
+
+    Examples
+    --------
+    Three cases whose calibrated drags follow one law and whose speeds are
+    those of a stand-in model ``U = (q / b)^(2/3)`` (thrust ``q`` per case):
+    every fit without one case finds the law again, so each speed is
+    predicted exactly.
+
+    >>> import pandas as pd
+    >>> true = DragLaw(1.5, 0.03)
+    >>> table = pd.DataFrame({"case": ["A", "B", "C"], "T": 1.0, "a": 0.2,
+    ...                       "nu": [1e-5, 2.6e-5, 5e-5], "fin_chord": [0.1665, 0.1665, 0.333],
+    ...                       "U_s_cfd": [0.30, 0.24, 0.15]})
+    >>> table["drag"] = [true(*r) for r in table[["nu", "fin_chord", "U_s_cfd"]].values]
+    >>> table["q"] = table["drag"] * table["U_s_cfd"] ** 1.5
+    >>> def speed(row, b):
+    ...     return (row["q"] / b) ** (2 / 3)
+    >>> loo = drag_law_leave_one_out(table, speed_of_drag=speed)
+    >>> loo["U_s_predicted"].round(6).tolist()
+    [0.3, 0.24, 0.15]
+    >>> bool(loo["relative_error"].abs().max() < 1e-6)
+    True
+    >>> loo["k_f"].round(6).tolist(), loo["k_p"].round(6).tolist()
+    ([1.5, 1.5, 1.5], [0.03, 0.03, 0.03])
     """
     _need(table, ("case", "T", "a", "nu", "fin_chord", "U_s_cfd", "drag"))
     n = len(table)
