@@ -42,8 +42,11 @@ def comparison_study(
         Group name -> ``(case, label)`` pairs.
     out_dir : path
         Output folder.
-    summaries, resolution
-        Where the run summaries are, and which resolution.
+    summaries : path
+        Where the run summaries are (see
+        :func:`~nhswim.validation.load_summaries`).
+    resolution : str
+        Which resolution.
     sensitivity : bool
         Add the rows with the knife edge (and CP) at the CFD's measured points.
 
@@ -52,6 +55,29 @@ def comparison_study(
     dict
         ``figures`` (paths), ``table`` (metrics, possibly empty),
         ``missing`` (cases without data) and ``message`` (what to run, or None).
+
+    See Also
+    --------
+    nhswim.validation.compare_run : Each comparison.
+    nhswim.validation.comparison_figure : The figure of a group.
+    nhswim.validation.placeholder_figure : The figure of a group without data.
+    nhswim.validation.study_main : The command line of a study script.
+
+    Examples
+    --------
+    Without any summary the study still writes its outputs: a placeholder
+    figure per group, an empty table, and the message that says what to run.
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     res = comparison_study("demo", {"period": [("case4_t20_a02_re3", "T = 2")]},
+    ...                            Path(tmp) / "out", summaries=Path(tmp) / "none",
+    ...                            resolution="coarse")
+    ...     written = sorted(p.name for p in (Path(tmp) / "out").iterdir())
+    demo: no CFD run summary at resolution 'coarse' under ... for case4_t20_a02_re3. ...
+    >>> written, res["missing"], len(res["table"])
+    (['demo.csv', 'demo_period.png'], ['case4_t20_a02_re3'], 0)
     """
     import matplotlib.pyplot as plt
 
@@ -98,7 +124,51 @@ def comparison_study(
 def numbers_table(
     summaries: str | Path, resolution: str, cases: Sequence[str]
 ) -> tuple[pd.DataFrame, list[str]]:
-    """Swim numbers of the cases found: ``case``, ``steady``, ``U_s``, ``Re_L``, ``St``..."""
+    """Swim numbers of the cases found: ``case``, ``steady``, ``U_s``, ``Re_L``, ``St``...
+
+    Parameters
+    ----------
+    summaries : path
+        Where the run summaries are.
+    resolution : str
+        Which resolution.
+    cases : sequence of str
+        Table 2 case names.
+
+    Returns
+    -------
+    (pandas.DataFrame, list of str)
+        One row per case found (``case``, ``resolution``, ``steady``,
+        ``periods_run`` and the swim numbers, NaN where a run lacks one),
+        and the cases missing.
+
+    See Also
+    --------
+    nhswim.validation.load_summaries : Reads the summaries.
+    nhswim.validation.re_st_fit : Fits ``St`` against ``Re_L``.
+
+    Examples
+    --------
+    A synthetic run's numbers: ``St = 2 L2 sin(a) / (T U_s)`` with
+    ``L2 = 0.333``, ``a = 0.2`` rad and ``T = 1``; a number the run lacks is NaN.
+
+    >>> import math
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from nhswim.validation import export_summary, write_synthetic_run
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     _ = write_synthetic_run(Path(tmp) / "run", samples=32)
+    ...     _ = export_summary(Path(tmp) / "run", Path(tmp) / "summaries")
+    ...     table, missing = numbers_table(Path(tmp) / "summaries", "coarse",
+    ...                                    ["case4_t10_a02_re3", "case4_t20_a02_re3"])
+    >>> missing, table["case"].tolist(), table["steady"].tolist()
+    (['case4_t20_a02_re3'], ['case4_t10_a02_re3'], [True])
+    >>> U = float(table["U_s"][0])
+    >>> round(float(table["St"][0]), 6), round(2 * 0.333 * math.sin(0.2) / U, 6)
+    (0.591982, 0.591982)
+    >>> math.isnan(table["alpha_at_mean_max_deg"][0])
+    True
+    """
     runs, missing = load_summaries(summaries, resolution, cases)
     keys = (
         "U_s",
@@ -132,6 +202,41 @@ def study_main(doc: str, default_summaries: Path, runner: Callable[..., dict], a
     returns a dict with ``message`` (None when all data were there).
     Exit status 0 when all data were found, 1 when some are missing (the
     message says how to produce them; the outputs are still written).
+
+    Parameters
+    ----------
+    doc : str
+        The script's docstring; its first line describes the command.
+    default_summaries : pathlib.Path
+        Default of ``--summaries``.
+    runner : callable
+        ``runner(out_dir, summaries=..., resolution=...) -> dict``.
+    argv : list of str, optional
+        Arguments (default: the command line).
+
+    Returns
+    -------
+    int
+        The exit status.
+
+    See Also
+    --------
+    nhswim.validation.comparison_study : A typical runner.
+    nhswim.validation.collect_summaries : What ``--collect`` runs.
+
+    Examples
+    --------
+    A runner that records its arguments and reports missing data:
+
+    >>> from pathlib import Path
+    >>> calls = []
+    >>> def runner(out_dir, *, summaries, resolution):
+    ...     calls.append((out_dir, summaries, resolution))
+    ...     return {"message": "data missing", "figures": []}
+    >>> study_main("A demo study.", Path("summaries"), runner, argv=["--resolution", "coarse"])
+    1
+    >>> calls
+    [('nhswim-output/studies', 'summaries', 'coarse')]
     """
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--resolution", default="medium", help="CFD resolution of the runs")
