@@ -16,7 +16,34 @@ _MARKERS = ("o", "s", "^", ">", "v", "D")
 
 
 def placeholder_figure(text: str, title: str = ""):
-    """A figure that states that its data are missing (and how to make them)."""
+    """A figure that states that its data are missing (and how to make them).
+
+    Parameters
+    ----------
+    text : str
+        The statement, wrapped at 90 characters a line.
+    title : str
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    See Also
+    --------
+    nhswim.validation.missing_data_message : The usual text.
+    nhswim.validation.comparison_figure : The figure when the data are there.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig = placeholder_figure("no CFD run summary for case4_t20_a02_re3. " * 4,
+    ...                          title="pending")
+    >>> ax = fig.axes[0]
+    >>> ax.get_title(), max(len(line) for line in ax.texts[0].get_text().split("\\n"))
+    ('pending', 90)
+    >>> plt.close(fig)
+    """
     import textwrap
 
     import matplotlib.pyplot as plt
@@ -43,6 +70,38 @@ def comparison_figure(
     constraint : bool
         Add the CFD's zero angle-of-attack point ``L_NH(t)/L2`` and the
         angle of attack at its period mean (the paper's panels c, d).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Panels ``theta`` (rad) and ``F_n`` against the stroke phase, and,
+        with ``constraint``, ``L_NH/L2`` and the angle of attack (deg).
+
+    See Also
+    --------
+    nhswim.validation.compare_run : Makes the comparisons.
+    nhswim.validation.comparison_study : Draws one figure per group of cases.
+
+    Examples
+    --------
+    A synthetic run and its comparison: the model's line in the ``theta``
+    panel is the comparison's curve.
+
+    >>> import tempfile
+    >>> import matplotlib.pyplot as plt
+    >>> import numpy as np
+    >>> from nhswim.validation import compare_run, read_run, write_synthetic_run
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     _ = write_synthetic_run(folder, samples=32)
+    ...     run = read_run(folder)
+    >>> comp = compare_run(run)
+    >>> fig = comparison_figure([("baseline", run, comp)], title="synthetic")
+    >>> len(fig.axes), fig.axes[0].get_ylabel() == r"$\\theta$ [rad]"
+    (4, True)
+    >>> line = fig.axes[0].get_lines()[1]
+    >>> line.get_label(), bool(np.allclose(line.get_ydata(), comp.curves["theta_model"]))
+    ('baseline', True)
+    >>> plt.close(fig)
     """
     import matplotlib.pyplot as plt
 
@@ -80,7 +139,58 @@ def comparison_figure(
 
 
 def re_st_figure(table: pd.DataFrame, fits: pd.DataFrame, *, st: str = "St", title: str = ""):
-    """``St`` against ``Re_L`` per family with the fitted power laws."""
+    """``St`` against ``Re_L`` per family with the fitted power laws.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        One row per case: ``case``, ``Re_L`` and the column ``st``.
+    fits : pandas.DataFrame
+        The fits of :func:`~nhswim.validation.re_st_fit`.
+    st : str
+        Column of the Strouhal number.
+    title : str
+        Axes title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Log-log axes: the cases of each family (symbols) and its fit
+        (dashed), labelled with ``alpha`` and its confidence interval.
+
+    See Also
+    --------
+    nhswim.validation.re_st_fit : The fits drawn.
+    nhswim.validation.re_st_families : The families.
+
+    Examples
+    --------
+    The period family with ``St = 3 Re_L^(-1/4)``: the dashed line has the
+    log-log slope ``-1/4``.
+
+    >>> import matplotlib.pyplot as plt
+    >>> import numpy as np
+    >>> import pandas as pd
+    >>> from nhswim.validation import re_st_fit
+    >>> cases = ["case4_t05_a02_re3", "case4_t10_a02_re3",
+    ...          "case4_t20_a02_re3", "case4_t40_a02_re3"]
+    >>> re_l = [16000.0, 9000.0, 5000.0, 2800.0]
+    >>> table = pd.DataFrame({"case": cases, "Re_L": re_l,
+    ...                       "St": [3.0 * r**-0.25 for r in re_l]})
+    >>> fig = re_st_figure(table, re_st_fit(table))
+    >>> ax = fig.axes[0]
+    >>> for text in ax.get_legend().get_texts():
+    ...     print(text.get_text())
+    varying $\\nu$
+    varying $T$
+    $\\alpha$ = 0.25 [0.25, 0.25]
+    varying $a$
+    >>> fit = ax.get_lines()[2]
+    >>> x, y = fit.get_xdata(), fit.get_ydata()
+    >>> round(float(np.polyfit(np.log(x), np.log(y), 1)[0]), 6)
+    -0.25
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
 
     from nhswim.validation._scaling import re_st_families
