@@ -405,6 +405,7 @@ def compare_run(
     Returns
     -------
     Comparison
+        The row of numbers and the two pairs of curves over the period.
 
     Raises
     ------

@@ -28,6 +28,7 @@ def placeholder_figure(text: str, title: str = ""):
     Returns
     -------
     matplotlib.figure.Figure
+        One axes without frame, holding the text.
 
     See Also
     --------
@@ -59,7 +60,7 @@ def placeholder_figure(text: str, title: str = ""):
 def comparison_figure(
     items: Sequence[tuple[str, CfdRun, Comparison]], *, title: str = "", constraint: bool = True
 ):
-    """theta and F_n, CFD (symbols) against the calibrated model (lines), over one period.
+    """Plot theta and F_n, CFD (symbols) against the calibrated model (lines), over a period.
 
     Parameters
     ----------

@@ -123,7 +123,18 @@ class CfdRun:
         return self.fin_length * self.L2
 
     def number(self, key: str) -> float:
-        """A swim number, NaN when the run does not have it."""
+        """A swim number, NaN when the run does not have it.
+
+        Parameters
+        ----------
+        key : str
+            Name of the number in ``numbers`` (``"St"``, ``"Re_L"``...).
+
+        Returns
+        -------
+        float
+            Its value, or NaN when it is missing or ``None``.
+        """
         value = self.numbers.get(key, math.nan)
         return math.nan if value is None else float(value)
 
@@ -145,6 +156,7 @@ def read_run(folder: str | Path) -> CfdRun:
     Returns
     -------
     CfdRun
+        The run's case, stroke, swim numbers and last complete period.
 
     Raises
     ------
