@@ -41,6 +41,7 @@ def docs(session: nox.Session) -> None:
     session.run(
         "sphinx-build",
         "-W",
+        "-n",
         "--keep-going",
         "-q",
         "-b",
