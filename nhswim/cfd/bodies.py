@@ -49,6 +49,28 @@ class Shape:
     """Base class of body shapes: a signed distance in the body frame.
 
     Subclasses implement :meth:`sdf`, :meth:`bounds` and :attr:`area`.
+
+    See Also
+    --------
+    nhswim.cfd.Circle, nhswim.cfd.Annulus, nhswim.cfd.Plate, nhswim.cfd.NacaFoil,
+    nhswim.cfd.Union : The concrete shapes.
+    nhswim.cfd.Body : A shape placed in the grid frame by a motion.
+    nhswim.cfd.shape_from_dict : A shape from its JSON form.
+
+    Examples
+    --------
+    Every shape answers the same questions; the distance from ``(0, 2)`` to
+    a unit circle is 1, and to a plate of half-thickness 0.25 lying on
+    ``-1 <= xi <= 1`` it is ``2 - 0.25``:
+
+    >>> from nhswim.cfd import Circle, Plate, Shape
+    >>> shapes = [Circle(1.0), Plate(2.0, 0.5, start=-1.0)]
+    >>> all(isinstance(sh, Shape) for sh in shapes)
+    True
+    >>> [round(float(sh.sdf(0.0, 2.0)), 12) for sh in shapes]
+    [1.0, 1.75]
+    >>> [sh.to_dict()["shape"] for sh in shapes]
+    ['circle', 'plate']
     """
 
     def sdf(self, xi: np.ndarray, eta: np.ndarray) -> np.ndarray:
@@ -90,6 +112,27 @@ class Circle(Shape):
         Radius ``R > 0``.
     centre : tuple of float
         Centre in the body frame.
+
+    See Also
+    --------
+    nhswim.cfd.Annulus : The ring between two circles.
+    nhswim.cfd.Shape : The interface.
+    nhswim.cfd.Body : The circle placed in the grid frame.
+
+    Examples
+    --------
+    The point ``(4, 4)`` is 5 from the centre ``(1, 0)``, so 4 from a unit
+    circle; the centre is one radius inside:
+
+    >>> import math
+    >>> from nhswim.cfd import Circle
+    >>> c = Circle(1.0, centre=(1.0, 0.0))
+    >>> round(float(c.sdf(4.0, 4.0)), 12), round(float(c.sdf(1.0, 0.0)), 12)
+    (4.0, -1.0)
+    >>> c.bounds()
+    (0.0, 2.0, -1.0, 1.0)
+    >>> round(c.area / math.pi, 12)
+    1.0
     """
 
     radius: float
@@ -128,6 +171,25 @@ class Annulus(Shape):
         Radii, ``0 < inner < outer``.
     centre : tuple of float
         Centre in the body frame.
+
+    See Also
+    --------
+    nhswim.cfd.Circle : A disc.
+    nhswim.cfd.Shape : The interface.
+
+    Examples
+    --------
+    Half-way between the radii 1 and 2 the point is 0.5 inside the ring; at
+    the centre it is 1 outside (the distance to the inner circle), and the
+    area is ``pi (2^2 - 1^2) = 3 pi``:
+
+    >>> import math
+    >>> from nhswim.cfd import Annulus
+    >>> a = Annulus(1.0, 2.0)
+    >>> round(float(a.sdf(1.5, 0.0)), 12), round(float(a.sdf(0.0, 0.0)), 12)
+    (-0.5, 1.0)
+    >>> round(a.area / math.pi, 12)
+    3.0
     """
 
     inner: float
@@ -180,6 +242,29 @@ class Plate(Shape):
         Thickness, ``0 < thickness``.
     start : float
         Body-frame ``xi`` of the segment's first end.
+
+    See Also
+    --------
+    nhswim.cfd.NacaFoil : A foil section with a sharp trailing edge.
+    nhswim.cfd.Union : Plates and other shapes joined.
+    nhswim.cfd.Shape : The interface.
+
+    Examples
+    --------
+    A plate of straight length 2 and thickness 0.2: above its middle the
+    distance is the height minus the half-thickness, beyond an end it is
+    measured from the end's centre, and the area is that of a rectangle
+    plus two half-discs, ``2 * 0.2 + pi 0.1^2``:
+
+    >>> import math
+    >>> from nhswim.cfd import Plate
+    >>> p = Plate(length=2.0, thickness=0.2)
+    >>> round(float(p.sdf(1.0, 0.5)), 12), round(float(p.sdf(2.3, 0.0)), 12)
+    (0.4, 0.2)
+    >>> round(p.area, 6), round(2 * 0.2 + math.pi * 0.1**2, 6)
+    (0.431416, 0.431416)
+    >>> p.bounds()
+    (-0.1, 2.1, -0.1, 0.1)
     """
 
     length: float
@@ -228,6 +313,37 @@ def naca_thickness(x: np.ndarray, t: float, closed: bool = True) -> np.ndarray:
         Maximum thickness over the chord (0.12 for NACA 0012).
     closed : bool
         Closed (zero-thickness) trailing edge.
+
+    Returns
+    -------
+    ndarray
+        Half-thickness over the chord, ``y_t / c``, same shape as ``x``
+        (``x`` is clipped to ``[0, 1]``).
+
+    See Also
+    --------
+    nhswim.cfd.NacaFoil : The foil shape built on this section.
+
+    Examples
+    --------
+    NACA 0012 at ``x/c = 0.3``, near its thickest point, is about
+    ``0.06 c`` thick on each side, as the polynomial gives:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import naca_thickness
+    >>> x, t = 0.3, 0.12
+    >>> poly = 5 * t * (0.2969 * np.sqrt(x) - 0.1260 * x - 0.3516 * x**2
+    ...                 + 0.2843 * x**3 - 0.1036 * x**4)
+    >>> round(float(naca_thickness(x, t)), 6), round(float(poly), 6)
+    (0.060007, 0.060007)
+
+    The closed trailing edge has zero thickness, the original one
+    ``5 t (0.1036 - 0.1015) = 0.00126`` for ``t = 0.12``:
+
+    >>> abs(float(naca_thickness(1.0, t))) < 1e-12
+    True
+    >>> round(float(naca_thickness(1.0, t, closed=False)), 6)
+    0.00126
     """
     k = 0.1036 if closed else 0.1015
     x = np.clip(x, 0.0, 1.0)
@@ -266,6 +382,30 @@ class NacaFoil(Shape):
         smoothing band.
     raster : int
         Raster cells along the chord (default 1000).
+
+    See Also
+    --------
+    nhswim.cfd.naca_thickness : The section's half-thickness.
+    nhswim.cfd.Plate : A flat plate with round ends.
+    nhswim.cfd.Shape : The interface.
+
+    Examples
+    --------
+    A unit-chord NACA 0012 (on a coarse raster, which is quick to build):
+    a point of the surface at ``x/c = 0.3`` is at distance 0, the chord
+    point below it about one half-thickness inside, and the area matches
+    ``2 int_0^1 y_t dx = 10 t (0.2969 (2/3) - 0.1260/2 - 0.3516/3 + 0.2843/4
+    - 0.1036/5) = 0.081706`` for ``t = 0.12``:
+
+    >>> from nhswim.cfd import NacaFoil, naca_thickness
+    >>> foil = NacaFoil(chord=1.0, thickness=0.12, raster=100)
+    >>> y_t = float(naca_thickness(0.3, 0.12))
+    >>> round(float(foil.sdf(0.3, y_t)), 6), round(float(foil.sdf(0.3, 0.0)), 4)
+    (0.0, -0.06)
+    >>> round(foil.area, 5)
+    0.08171
+    >>> foil.bounds()
+    (0.0, 1.0, -0.06, 0.06)
     """
 
     chord: float
@@ -382,7 +522,30 @@ class Union(Shape):
     ----------
     parts : tuple of (Shape, (dx, dy), angle)
         Each part, its offset (length units) and turn (radians) within the
-        body frame.
+        body frame; a bare shape stands for ``(shape, (0, 0), 0)``.
+
+    See Also
+    --------
+    nhswim.cfd.Shape : The interface of the parts.
+    nhswim.cfd.shape_from_dict : Reads the JSON form, parts included.
+
+    Examples
+    --------
+    A disc of radius 0.5 at ``(-1, 0)`` and a plate of length 1 and
+    thickness 0.2 turned upright at ``(1, 0)``: the origin is 0.5 from the
+    disc, ``(1, 2)`` is ``1 - 0.1`` above the plate's top end, and the parts
+    do not overlap, so the area is the sum:
+
+    >>> import math
+    >>> from nhswim.cfd import Circle, Plate, Union
+    >>> u = Union(((Circle(0.5), (-1.0, 0.0), 0.0),
+    ...            (Plate(1.0, 0.2), (1.0, 0.0), math.pi / 2)))
+    >>> round(float(u.sdf(0.0, 0.0)), 12), round(float(u.sdf(1.0, 2.0)), 12)
+    (0.5, 0.9)
+    >>> round(u.area, 6), round(math.pi * 0.25 + 0.2 + math.pi * 0.01, 6)
+    (1.016814, 1.016814)
+    >>> [round(b, 12) for b in u.bounds()]
+    [-1.5, 1.1, -0.5, 1.1]
     """
 
     parts: tuple
@@ -459,7 +622,45 @@ def _naca_table(chord: float, thickness: float, leading_edge: float, margin: flo
 
 
 def shape_from_dict(d: dict) -> Shape:
-    """Inverse of :meth:`Shape.to_dict`."""
+    """Inverse of :meth:`Shape.to_dict`.
+
+    Parameters
+    ----------
+    d : dict
+        ``{"shape": name, ...parameters}`` with ``name`` one of ``circle``,
+        ``annulus``, ``plate``, ``naca``, ``union``.
+
+    Returns
+    -------
+    Shape
+        The shape described.
+
+    Raises
+    ------
+    ValueError
+        If ``d["shape"]`` is not one of the names above.
+
+    See Also
+    --------
+    nhswim.cfd.Shape : Whose ``to_dict`` writes the form read here.
+    nhswim.cfd.body_config : Validates a body description with its shape.
+
+    Examples
+    --------
+    The JSON form goes through a text round trip unchanged:
+
+    >>> import json
+    >>> from nhswim.cfd import Plate, shape_from_dict
+    >>> p = Plate(length=1.0, thickness=0.1, start=-0.25)
+    >>> text = json.dumps(p.to_dict())
+    >>> q = shape_from_dict(json.loads(text))
+    >>> q == p, round(float(q.sdf(0.25, 1.0)), 12)
+    (True, 0.95)
+    >>> shape_from_dict({"shape": "square"})
+    Traceback (most recent call last):
+    ...
+    ValueError: shape = 'square' is not one of circle, annulus, plate, naca, union
+    """
     kind = d.get("shape")
     args = {k: v for k, v in d.items() if k != "shape"}
     if kind == "circle":
@@ -488,6 +689,29 @@ class Body:
         the origin.
     name : str
         Label used in force tables (``"body0"``, ...).
+
+    See Also
+    --------
+    nhswim.cfd.Shape : The shape in the body frame.
+    nhswim.cfd.PrescribedMotion, nhswim.cfd.FreeMotion : Its motion.
+    nhswim.cfd.ImmersedBoundary : Forces the flow towards the bodies.
+    nhswim.cfd.body_from_config : A body from its description.
+
+    Examples
+    --------
+    A cylinder of radius 0.5 towed along ``x`` at unit speed is centred at
+    ``(2, 0)`` at ``t = 2``; the point ``(2, 1)`` is 0.5 outside it, with
+    the outward normal ``(0, 1)`` and the rigid velocity ``(1, 0)``:
+
+    >>> from nhswim.cfd import Body, Circle, PrescribedMotion
+    >>> body = Body(Circle(0.5), PrescribedMotion(x=lambda t: t), name="cyl")
+    >>> round(float(body.sdf(2.0, 3.0, t=2.0)), 9)
+    2.5
+    >>> d, (nx, ny), (u, v) = body.measure(2.0, 1.0, t=2.0)
+    >>> [round(float(q), 6) for q in (d, nx, ny, u, v)]
+    [0.5, 0.0, 1.0, 1.0, 0.0]
+    >>> [round(b, 9) for b in body.grid_bounds(2.0)]
+    [1.5, 2.5, -0.5, 0.5]
     """
 
     def __init__(self, shape: Shape, motion=None, name: str = "body") -> None:
