@@ -54,6 +54,28 @@ class Kinematics:
         Acceleration of the origin.
     alpha : float
         Angular acceleration.
+
+    See Also
+    --------
+    nhswim.cfd.Motion : Returns these records.
+    nhswim.cfd.Body : Uses them to place its shape.
+
+    Examples
+    --------
+    A frame turned by 90 degrees about the pivot ``(1, 0)`` and spinning at
+    2 rad per unit time: the point ``(1, 1)`` lies on its ``xi`` axis, moves
+    at ``Omega x r = (-2, 0)`` and accelerates towards the pivot at
+    ``Omega^2 |r| = 4``:
+
+    >>> import math
+    >>> from nhswim.cfd import Kinematics
+    >>> k = Kinematics(x=1.0, y=0.0, theta=math.pi / 2, omega=2.0)
+    >>> [round(c, 12) for c in k.to_body(1.0, 1.0)]
+    [1.0, 0.0]
+    >>> [round(c, 12) for c in k.to_grid(*k.to_body(0.3, -0.7))]
+    [0.3, -0.7]
+    >>> k.velocity(1.0, 1.0), k.acceleration(1.0, 1.0)
+    ((-2.0, 0.0), (0.0, -4.0))
     """
 
     x: float
@@ -104,7 +126,33 @@ class Kinematics:
 
 
 class Motion:
-    """Base class of rigid motions: :meth:`kinematics` at a time."""
+    """Base class of rigid motions: :meth:`kinematics` at a time.
+
+    See Also
+    --------
+    nhswim.cfd.PrescribedMotion : Placement given as functions of time.
+    nhswim.cfd.FreeMotion : Free degrees of freedom moved by the loads.
+    nhswim.cfd.Kinematics : What :meth:`kinematics` returns.
+
+    Examples
+    --------
+    A subclass needs only :meth:`kinematics`; here the pivot runs round the
+    unit circle at unit angular speed, so its speed is 1 and its
+    acceleration points to the centre with magnitude 1:
+
+    >>> import math
+    >>> from nhswim.cfd import Body, Circle, Kinematics, Motion
+    >>> class Orbit(Motion):
+    ...     def kinematics(self, t):
+    ...         c, s = math.cos(t), math.sin(t)
+    ...         return Kinematics(c, s, t, -s, c, 1.0, -c, -s, 0.0)
+    >>> k = Orbit().kinematics(1.0)
+    >>> round(math.hypot(k.u, k.v), 12), round(k.ax * k.x + k.ay * k.y, 12)
+    (1.0, -1.0)
+    >>> body = Body(Circle(0.1), Orbit())
+    >>> round(float(body.sdf(0.0, 0.0, t=1.0)), 12)
+    0.9
+    """
 
     def kinematics(self, t: float) -> Kinematics:
         """Placement and rates at time ``t``."""
@@ -143,14 +191,32 @@ class PrescribedMotion(Motion):
     h : float
         Difference step (time units).
 
+    See Also
+    --------
+    nhswim.cfd.FreeMotion : Degrees of freedom moved by the fluid loads.
+    nhswim.cfd.Kinematics : What :meth:`kinematics` returns.
+    nhswim.cfd.motion_from_config : The prescribed kinds of a case file.
+
     Examples
     --------
     A cylinder towed at speed 1 along x:
 
+    >>> from nhswim.cfd import PrescribedMotion
     >>> m = PrescribedMotion(x=lambda t: -t)
     >>> k = m.kinematics(2.0)
     >>> round(k.x, 12), round(k.u, 9), round(k.ax, 6)
     (-2.0, -1.0, 0.0)
+
+    A heave ``y(t) = 0.2 sin(2 pi t)``: the differenced rates match the
+    derivatives ``0.2 (2 pi) cos(2 pi t)`` and ``-0.2 (2 pi)^2 sin(2 pi t)``:
+
+    >>> import math
+    >>> w = 2 * math.pi
+    >>> k = PrescribedMotion(y=lambda t: 0.2 * math.sin(w * t)).kinematics(0.1)
+    >>> round(k.v, 8), round(0.2 * w * math.cos(w * 0.1), 8)
+    (1.01664074, 1.01664074)
+    >>> round(k.ay, 6), round(-0.2 * w**2 * math.sin(w * 0.1), 6)
+    (-4.640966, -4.640966)
     """
 
     def __init__(self, x: _Fun = 0.0, y: _Fun = 0.0, theta: _Fun = 0.0, *,
@@ -251,6 +317,31 @@ class FreeMotion(Motion):
     relaxation : float or None
         Last relaxation factor of the sub-iterations (their first guess for
         the next step), None before any.
+
+    See Also
+    --------
+    nhswim.cfd.PrescribedMotion : The motion of the degrees of freedom that are not free.
+    nhswim.cfd.ExplicitCoupling, nhswim.cfd.SubIterations : The coupling schemes.
+    nhswim.cfd.ImmersedFlow : Supplies the fluid load each step.
+
+    Examples
+    --------
+    Without fluid (``fluid = 0``) a mass of 2 pushed by a force 1 from rest
+    accelerates at 0.5; the trapezoidal rule is exact for a constant
+    acceleration, so after 10 steps of 0.1 the pivot is at ``a t^2 / 2 =
+    0.25`` with speed ``a t = 0.5``:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import FreeMotion
+    >>> m = FreeMotion(mass=2.0, free=("x", "y"), external_force=(1.0, 0.0))
+    >>> for _ in range(10):
+    ...     a = m.accelerations(m.t, m.kinematics(m.t), np.zeros(3))
+    ...     _ = m.set_trial(m.t + 0.1, 0.1, a)
+    ...     m.commit()
+    >>> round(m.t, 12), round(float(m.q[0]), 12), round(float(m.qdot[0]), 12)
+    (1.0, 0.25, 0.5)
+    >>> m.qddot.tolist()
+    [0.5, 0.0, 0.0]
     """
 
     def __init__(self, *, mass: float | None = None, inertia: float | None = None,
