@@ -64,11 +64,40 @@ def smoothed_heaviside(d: np.ndarray, eps: np.ndarray | float) -> np.ndarray:
     ``1`` for ``d <= -eps``, ``0`` for ``d >= eps``, and
     ``(1 - d/eps - sin(pi d/eps)/pi)/2`` between.
 
+    Parameters
+    ----------
+    d : ndarray
+        Signed distance (length units, negative inside).
+    eps : ndarray or float
+        Smoothing half-width (length units, ``> 0``), broadcast with ``d``.
+
+    Returns
+    -------
+    ndarray
+        The fraction, in ``[0, 1]``.
+
+    See Also
+    --------
+    nhswim.cfd.ImmersedBoundary : Applies it to the faces of the grid.
+
     Examples
     --------
+    Fully solid deep inside, fluid far outside, one half on the surface:
+
     >>> import numpy as np
+    >>> from nhswim.cfd import smoothed_heaviside
     >>> smoothed_heaviside(np.array([-2.0, 0.0, 2.0]), 1.0).tolist()
     [1.0, 0.5, 0.0]
+
+    ``chi(d) + chi(-d) = 1``, so across the band it holds the volume of the
+    sharp step (1 on ``[-eps, 0]``); the midpoint rule is exact for it:
+
+    >>> d = (np.arange(1000) + 0.5) / 500 - 1.0
+    >>> chi = smoothed_heaviside(d, 1.0)
+    >>> bool(np.allclose(chi + chi[::-1], 1.0)), round(float(chi.sum()) / 500, 12)
+    (True, 1.0)
+    >>> round(float(smoothed_heaviside(0.25, 0.5)), 6), round(0.5 * (0.5 - 1 / np.pi), 6)
+    (0.090845, 0.090845)
     """
     r = np.clip(np.asarray(d, float) / eps, -1.0, 1.0)
     chi = 0.5 * (1.0 - r - np.sin(np.pi * r) / np.pi)
@@ -96,6 +125,30 @@ class Patch:
         Rigid-body acceleration component at the faces.
     force : ndarray
         Forcing ``f`` applied in the last step (acceleration units).
+
+    See Also
+    --------
+    nhswim.cfd.ImmersedBoundary : Builds the patches.
+    nhswim.cfd.BodyLoad : Their summed load.
+    nhswim.cfd.chord_distribution : Their loads binned along a chord.
+
+    Examples
+    --------
+    The ``u`` faces of a disc of radius 0.75 on a 32 x 32 grid of cell
+    0.125: their fractions weighted by the control volumes add up to about
+    the disc's area ``pi 0.75^2 = 1.767``:
+
+    >>> import math
+    >>> from nhswim.cfd import Body, Circle, Grid, ImmersedBoundary, uniform_axis
+    >>> grid = Grid(uniform_axis(32, -2.0, 2.0), uniform_axis(32, -2.0, 2.0))
+    >>> ib = ImmersedBoundary(grid, [Body(Circle(0.75), name="disc")])
+    >>> p = ib.fractions(0.0)["disc"]["u"]
+    >>> round(float((p.chi * p.vol).sum()), 2), round(math.pi * 0.75**2, 2)
+    (1.77, 1.77)
+    >>> float(p.chi.max()), bool(p.chi.min() > 0), float(abs(p.target).max())
+    (1.0, True, 0.0)
+    >>> p.force is None  # set by the forcing step
+    True
     """
 
     i: np.ndarray
@@ -127,6 +180,25 @@ class BodyLoad:
         Point of the moment (grid frame).
     t : float
         Time of the load.
+
+    See Also
+    --------
+    nhswim.cfd.ImmersedBoundary : Its ``load`` method returns one.
+    nhswim.cfd.ImmersedFlow : Keeps the load of every body.
+    nhswim.cfd.ControlVolume : The same load from a momentum balance.
+
+    Examples
+    --------
+    Moving the moment point from the origin to ``P = (1, 0)`` adds
+    ``(O - P) x F = (-1) * 2 = -2`` to the moment:
+
+    >>> from nhswim.cfd import BodyLoad
+    >>> ld = BodyLoad(fx=1.0, fy=2.0, moment=0.5, about=(0.0, 0.0), t=0.0)
+    >>> ld.vector.tolist()
+    [1.0, 2.0, 0.5]
+    >>> (px, py), (ox, oy) = (1.0, 0.0), ld.about
+    >>> ld.moment + (ox - px) * ld.fy - (oy - py) * ld.fx
+    -1.5
     """
 
     fx: float
@@ -184,6 +256,20 @@ class ImmersedBoundary:
         larger by about one half-width; a retraction moves that effective
         surface back (see the immersed-boundary method page).
 
+    Attributes
+    ----------
+    timers : dict
+        Wall time (s) spent in ``"fractions"`` (:meth:`update`), ``"forcing"``
+        (the rest of the hook) and ``"loads"`` (:meth:`load`), and the number
+        of hook calls ``"calls"``; :meth:`reset_timers` zeroes them.
+
+    See Also
+    --------
+    nhswim.cfd.smoothed_heaviside : The solid fraction of a face.
+    nhswim.cfd.Patch : The forced faces of one body and component.
+    nhswim.cfd.BodyLoad : What :meth:`load` returns.
+    nhswim.cfd.ImmersedFlow : Steps a solver with this forcing and the bodies' loads.
+
     Notes
     -----
     Calling the instance, ``ib(t_new, dt, u_hat, v_hat)``, returns the
@@ -196,12 +282,32 @@ class ImmersedBoundary:
     construction when even the finest cell is too coarse, else at the update
     that meets it).
 
-    Attributes
-    ----------
-    timers : dict
-        Wall time (s) spent in ``"fractions"`` (:meth:`update`), ``"forcing"``
-        (the rest of the hook) and ``"loads"`` (:meth:`load`), and the number
-        of hook calls ``"calls"``; :meth:`reset_timers` zeroes them.
+    Examples
+    --------
+    A disc of radius 0.75 at rest on a 32 x 32 grid of cell 0.125: the cell
+    fractions cover about its area ``pi 0.75^2 = 1.767``:
+
+    >>> import math
+    >>> import numpy as np
+    >>> from nhswim.cfd import Body, Circle, Grid, ImmersedBoundary, uniform_axis
+    >>> grid = Grid(uniform_axis(32, -2.0, 2.0), uniform_axis(32, -2.0, 2.0))
+    >>> ib = ImmersedBoundary(grid, [Body(Circle(0.75), name="disc")])
+    >>> round(float(ib.cell_fraction(0.0).sum()) * 0.125**2, 2), round(math.pi * 0.75**2, 2)
+    (1.77, 1.77)
+
+    As the solver's hook, on a provisional velocity ``u_hat = 1``, the
+    forcing blends each face to ``(1 - chi) u_hat + chi u_b`` (``u_b = 0``)
+    over the step ``dt = 0.01``; the face at the centre stops, and the load
+    is the momentum removed per unit time, about the disc's area over ``dt``:
+
+    >>> u_hat, v_hat = np.ones(grid.u_shape), np.zeros(grid.v_shape)
+    >>> fu, fv = ib(0.01, 0.01, u_hat, v_hat)
+    >>> p = ib.patches["disc"]["u"]
+    >>> u_new = u_hat + 0.01 * fu
+    >>> bool(np.allclose(u_new[p.i, p.j], 1.0 - p.chi)), round(float(u_new[16, 16]), 12)
+    (True, 0.0)
+    >>> round(ib.load("disc").fx * 0.01, 2)
+    1.77
     """
 
     def __init__(self, grid: Grid, bodies, *, width: float = 1.0,
