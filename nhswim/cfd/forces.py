@@ -101,6 +101,12 @@ class ControlVolume:
         ``"pressure"``, ``"viscous"``, each ``(fx, fy, moment)``; their sum is
         the load :meth:`end` returns.
 
+    See Also
+    --------
+    nhswim.cfd.ImmersedFlow : The flow whose bodies it balances.
+    nhswim.cfd.BodyLoad : What :meth:`end` returns.
+    nhswim.cfd.chord_distribution : The load of one body along a chord.
+
     Notes
     -----
     Summed over the faces of the box (end faces with the half cell inside),
@@ -125,6 +131,35 @@ class ControlVolume:
     created mid-run), its force is taken from the solver's stored
     convection term summed over the box (equal by the conservative form) and
     its moment from the moment of that term (equal to second order).
+
+    Examples
+    --------
+    A fixed cylinder of diameter 1 in a unit stream on a 24 x 16 grid: the
+    surface integrals around a box agree with the load that
+    :class:`~nhswim.cfd.coupling.ImmersedFlow` takes from the forcing and the
+    fluid inside the body, to round-off on a uniform grid (see the Notes),
+    while the lift is zero by symmetry:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Circle, ControlVolume, Grid,
+    ...                         ImmersedFlow, Solver, uniform_axis)
+    >>> grid = Grid(uniform_axis(24, -3.0, 3.0), uniform_axis(16, -2.0, 2.0))
+    >>> solver = Solver(grid, BoundaryConditions(), nu=0.05, inflow=1.0, dt=0.02)
+    >>> s = solver.state_from_functions(lambda x, y: 1.0 + 0 * x, lambda x, y: 0 * x)
+    >>> flow = ImmersedFlow(solver, [Body(Circle(0.5), name="cyl")])
+    >>> cv = ControlVolume(flow, (-1.4, 1.6, -1.3, 1.2))
+    >>> cv.box, cv.bodies
+    ((-1.5, 1.5, -1.25, 1.25), ['cyl'])
+    >>> for _ in range(3):
+    ...     cv.begin(s)
+    ...     s = flow.step(s)
+    ...     load = cv.end(s)
+    >>> ref = flow.loads["cyl"]
+    >>> bool(abs(load.fx - ref.fx) < 1e-9 * abs(ref.fx)), bool(load.fx > 0)
+    (True, True)
+    >>> bool(abs(load.fy) < 1e-9 and abs(load.moment) < 1e-9)
+    True
+    >>> sorted(cv.terms)
+    ['convective', 'pressure', 'unsteady', 'viscous']
     """
 
     def __init__(self, flow: ImmersedFlow, box: tuple[float, float, float, float], *,
@@ -393,6 +428,43 @@ class ChordLoad:
         Their ``(F_n, F_t)``, not included in the integrals.
     t : float
         Time of the loads.
+
+    See Also
+    --------
+    nhswim.cfd.chord_distribution : Returns it.
+    nhswim.cfd.centre_of_pressure : Its ``L_cp`` alone.
+
+    Examples
+    --------
+    A plate of chord 1 (from ``x = -0.5`` to ``0.5``) accelerated upwards
+    from rest on a 24 x 24 grid with walls, symmetric about ``x = 0``:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Grid, ImmersedFlow, Plate,
+    ...                         PrescribedMotion, Solver, uniform_axis)
+    >>> grid = Grid(uniform_axis(24, -3.0, 3.0), uniform_axis(24, -3.0, 3.0))
+    >>> solver = Solver(grid, BoundaryConditions("wall", "wall", "wall", "wall"), nu=0.05,
+    ...                 dt=0.02)
+    >>> s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
+    >>> heave = PrescribedMotion(y=lambda t: 0.5 * t * t,
+    ...                          rates=lambda t: (0.0, t, 0.0, 0.0, 1.0, 0.0))
+    >>> plate = Body(Plate(length=1.0, thickness=0.2, start=-0.5), heave, name="plate")
+    >>> flow = ImmersedFlow(solver, [plate])
+    >>> for _ in range(3):
+    ...     s = flow.step(s)
+    >>> from nhswim.cfd import chord_distribution
+    >>> r = chord_distribution(flow.ib, "plate", (-0.5, 0.0), 0.0, [-0.6, 0.2, 0.8, 1.6])
+
+    The bins are centred at ``s``; the distribution is symmetric about
+    mid-chord, so the centre of pressure is at ``s = 0.5``, and the normal
+    force (here ``y``) is the whole ``y`` load of the plate, resisting the
+    upward acceleration:
+
+    >>> [round(float(c), 9) for c in r.s]
+    [-0.2, 0.5, 1.2]
+    >>> round(r.L_cp, 9), r.outside
+    (0.5, 0)
+    >>> bool(abs(r.F_n - flow.ib.load("plate").fy) < 1e-12), bool(r.F_n < 0)
+    (True, True)
     """
 
     s: np.ndarray
@@ -438,6 +510,64 @@ def centre_of_pressure(ib: ImmersedBoundary, name: str, origin: tuple[float, flo
     ``s_range``, without the binned distribution (cheap enough for every
     step): the moment of the normal load of the faces in ``s_range`` about
     ``origin`` over their normal force; NaN when that force is zero.
+
+    Parameters
+    ----------
+    ib : ImmersedBoundary
+        After a forcing step (the loads of that step are used).
+    name : str
+        Body name.
+    origin : tuple of float
+        Grid-frame point where ``s = 0``.
+    angle : float
+        Direction of the chord line (radians, anticlockwise from ``x``).
+    s_range : tuple of float
+        ``(s0, s1)``: the faces with ``s0 <= s <= s1`` count (length units).
+
+    Returns
+    -------
+    float
+        ``L_cp`` (length units, from ``origin``), NaN when the normal force is zero.
+
+    Raises
+    ------
+    TypeError
+        If ``ib`` is not an :class:`~nhswim.cfd.ibm.ImmersedBoundary`.
+    ValueError
+        If no forcing step has been taken for body ``name``.
+
+    See Also
+    --------
+    nhswim.cfd.chord_distribution : The binned distribution with the same ``L_cp``.
+    nhswim.cfd.SlotCarFlow : Reports the fin's centre of pressure every step.
+
+    Examples
+    --------
+    A plate of chord 1 (from ``x = -0.5`` to ``0.5``) accelerated upwards
+    from rest on a grid symmetric about ``x = 0``: by symmetry its centre of
+    pressure is at mid-chord, 0.5 from the leading end:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Grid, ImmersedFlow, Plate,
+    ...                         PrescribedMotion, Solver, uniform_axis)
+    >>> grid = Grid(uniform_axis(24, -3.0, 3.0), uniform_axis(24, -3.0, 3.0))
+    >>> solver = Solver(grid, BoundaryConditions("wall", "wall", "wall", "wall"), nu=0.05,
+    ...                 dt=0.02)
+    >>> s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
+    >>> heave = PrescribedMotion(y=lambda t: 0.5 * t * t,
+    ...                          rates=lambda t: (0.0, t, 0.0, 0.0, 1.0, 0.0))
+    >>> plate = Body(Plate(length=1.0, thickness=0.2, start=-0.5), heave, name="plate")
+    >>> flow = ImmersedFlow(solver, [plate])
+    >>> for _ in range(3):
+    ...     s = flow.step(s)
+    >>> from nhswim.cfd import centre_of_pressure
+    >>> round(centre_of_pressure(flow.ib, "plate", (-0.5, 0.0), 0.0, (-0.6, 1.6)), 9)
+    0.5
+
+    Measured from the other end, along the reversed chord, it is again 0.5:
+
+    >>> import math
+    >>> round(centre_of_pressure(flow.ib, "plate", (0.5, 0.0), math.pi, (-0.6, 1.6)), 9)
+    0.5
     """
     _check_forced(ib, name)
     s_f, ln, _, inside = _chord_loads(ib, name, origin, float(angle), *s_range)
@@ -465,6 +595,52 @@ def chord_distribution(ib: ImmersedBoundary, name: str, origin: tuple[float, flo
     Returns
     -------
     ChordLoad
+        The binned loads, their integrals, moment and centre of pressure.
+
+    Raises
+    ------
+    TypeError
+        If ``ib`` is not an :class:`~nhswim.cfd.ibm.ImmersedBoundary`.
+    ValueError
+        If no forcing step has been taken for body ``name``, or ``edges`` or
+        ``angle`` are not valid.
+
+    See Also
+    --------
+    nhswim.cfd.ChordLoad : The result.
+    nhswim.cfd.centre_of_pressure : Its ``L_cp`` without the bins.
+    nhswim.cfd.ControlVolume : The total load from a momentum balance.
+
+    Examples
+    --------
+    A plate of chord 1 (from ``x = -0.5`` to ``0.5``) accelerated upwards
+    from rest on a grid symmetric about ``x = 0``:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Grid, ImmersedFlow, Plate,
+    ...                         PrescribedMotion, Solver, uniform_axis)
+    >>> grid = Grid(uniform_axis(24, -3.0, 3.0), uniform_axis(24, -3.0, 3.0))
+    >>> solver = Solver(grid, BoundaryConditions("wall", "wall", "wall", "wall"), nu=0.05,
+    ...                 dt=0.02)
+    >>> s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
+    >>> heave = PrescribedMotion(y=lambda t: 0.5 * t * t,
+    ...                          rates=lambda t: (0.0, t, 0.0, 0.0, 1.0, 0.0))
+    >>> plate = Body(Plate(length=1.0, thickness=0.2, start=-0.5), heave, name="plate")
+    >>> flow = ImmersedFlow(solver, [plate])
+    >>> for _ in range(3):
+    ...     s = flow.step(s)
+    >>> import numpy as np
+    >>> from nhswim.cfd import chord_distribution
+    >>> r = chord_distribution(flow.ib, "plate", (-0.5, 0.0), 0.0, np.linspace(-0.5, 1.5, 5))
+
+    The normal load is symmetric about mid-chord (``L_cp = 0.5``), has no
+    tangential part, and its integral is the plate's ``y`` load, as is the
+    integral of ``f_n`` over the bins:
+
+    >>> bool(np.allclose(r.f_n, r.f_n[::-1])), round(r.L_cp, 9), abs(r.F_t) < 1e-12
+    (True, 0.5, True)
+    >>> fy = flow.ib.load("plate").fy
+    >>> bool(abs(r.F_n - fy) < 1e-12), bool(abs(r.f_n @ np.diff(r.edges) - fy) < 1e-12)
+    (True, True)
     """
     _check_forced(ib, name)
     e = np.asarray(edges, dtype=float)
