@@ -76,7 +76,39 @@ INTERIOR = ("fields", "rigid")
 
 
 class CouplingError(CFDError):
-    """The strong coupling of a free body did not converge within its iterations."""
+    """The strong coupling of a free body did not converge within its iterations.
+
+    See Also
+    --------
+    nhswim.cfd.SubIterations : The scheme that raises it.
+    nhswim.cfd.CFDError : Its base class.
+
+    Examples
+    --------
+    Two sub-iterations cannot reach a tolerance of 1e-14; the step is
+    refused and the state left as it was:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Circle, FreeMotion, Grid,
+    ...                         ImmersedFlow, Solver, uniform_axis)
+    >>> def free_cylinder(coupling, mass):
+    ...     grid = Grid(uniform_axis(16, -2.0, 2.0), uniform_axis(16, -2.0, 2.0))
+    ...     solver = Solver(grid, BoundaryConditions("wall", "wall", "wall", "wall"),
+    ...                     nu=0.05, dt=0.02)
+    ...     s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
+    ...     body = FreeMotion(mass=mass, free=("x",), external_force=(1.0, 0.0))
+    ...     flow = ImmersedFlow(solver, [Body(Circle(0.5), body, name="cyl")],
+    ...                         coupling=coupling)
+    ...     return flow, body, s
+    >>> from nhswim.cfd import CFDError, CouplingError, SubIterations
+    >>> flow, body, s = free_cylinder(SubIterations(tol=1e-14, max_iter=2), mass=1.0)
+    >>> try:
+    ...     flow.step(s)
+    ... except CouplingError as exc:
+    ...     print(str(exc).split(" at ")[0], isinstance(exc, CFDError))
+    sub-iterations did not converge in 2 iterations True
+    >>> s.t, body.t, body.q.tolist()
+    (0.0, 0.0, [0.0, 0.0, 0.0])
+    """
 
 
 def _added_mass(value) -> tuple[float, float, float] | None:
@@ -104,6 +136,41 @@ class ExplicitCoupling:
         ``L^4``), the same for every free body; a single number is used for
         all three.  None (default) is the paper's plain scheme.  With it the
         update is ``(m + M_a) a_{n+1} = F_n + F_ext + M_a a_n``.
+
+    See Also
+    --------
+    nhswim.cfd.SubIterations : The strong coupling.
+    nhswim.cfd.make_coupling : A scheme from its name or JSON form.
+    nhswim.cfd.FreeMotion : The bodies it moves.
+
+    Examples
+    --------
+    A cylinder of mass 0.2 (per unit density and depth) pushed by a force 1
+    in fluid at rest: over the first step the fluid load of the step before
+    is zero, so the plain scheme accelerates it at ``F_ext / m = 5`` and
+    the added-mass corrected one with ``M_a = 2`` at ``F_ext / (m + M_a) =
+    1 / 2.2``:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Circle, FreeMotion, Grid,
+    ...                         ImmersedFlow, Solver, uniform_axis)
+    >>> def free_cylinder(coupling, mass):
+    ...     grid = Grid(uniform_axis(16, -2.0, 2.0), uniform_axis(16, -2.0, 2.0))
+    ...     solver = Solver(grid, BoundaryConditions("wall", "wall", "wall", "wall"),
+    ...                     nu=0.05, dt=0.02)
+    ...     s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
+    ...     body = FreeMotion(mass=mass, free=("x",), external_force=(1.0, 0.0))
+    ...     flow = ImmersedFlow(solver, [Body(Circle(0.5), body, name="cyl")],
+    ...                         coupling=coupling)
+    ...     return flow, body, s
+    >>> from nhswim.cfd import ExplicitCoupling
+    >>> for scheme in (ExplicitCoupling(), ExplicitCoupling(added_mass=2.0)):
+    ...     flow, body, s = free_cylinder(scheme, mass=0.2)
+    ...     s = flow.step(s)
+    ...     print(round(float(body.qddot[0]), 6), flow.iterations)
+    5.0 1
+    0.454545 1
+    >>> ExplicitCoupling(added_mass=2.0).to_dict()
+    {'coupling': 'explicit', 'added_mass': [2.0, 2.0, 2.0]}
     """
 
     added_mass: tuple[float, float, float] | None = None
@@ -133,6 +200,44 @@ class SubIterations:
     relaxation : float
         First relaxation factor ``w_0`` of the first step, in ``(0, 1]``;
         later steps start from the last factor of the step before.
+
+    See Also
+    --------
+    nhswim.cfd.ExplicitCoupling : The weak coupling.
+    nhswim.cfd.CouplingError : Raised when a step does not converge.
+    nhswim.cfd.make_coupling : A scheme from its name or JSON form.
+
+    Examples
+    --------
+    A free cylinder of mass 0.2 pushed by a force 1 in fluid at rest: each
+    accepted step satisfies its equation of motion ``m a = F + F_ext`` with
+    the fluid load ``F`` of that same step (to ``m tol / dt``), after a few
+    flow steps per step:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Circle, FreeMotion, Grid,
+    ...                         ImmersedFlow, Solver, uniform_axis)
+    >>> def free_cylinder(coupling, mass):
+    ...     grid = Grid(uniform_axis(16, -2.0, 2.0), uniform_axis(16, -2.0, 2.0))
+    ...     solver = Solver(grid, BoundaryConditions("wall", "wall", "wall", "wall"),
+    ...                     nu=0.05, dt=0.02)
+    ...     s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
+    ...     body = FreeMotion(mass=mass, free=("x",), external_force=(1.0, 0.0))
+    ...     flow = ImmersedFlow(solver, [Body(Circle(0.5), body, name="cyl")],
+    ...                         coupling=coupling)
+    ...     return flow, body, s
+    >>> from nhswim.cfd import SubIterations
+    >>> flow, body, s = free_cylinder(SubIterations(tol=1e-10), mass=0.2)
+    >>> iterations = []
+    >>> for _ in range(3):
+    ...     s = flow.step(s)
+    ...     iterations.append(flow.iterations)
+    >>> residual = 0.2 * body.qddot[0] - (body.fluid[0] + 1.0)
+    >>> bool(abs(residual) < 0.2 * 1e-10 / 0.02), all(2 <= k <= 6 for k in iterations)
+    (True, True)
+    >>> bool(0 < body.qddot[0] < 1.0 / 0.2)  # the fluid's added mass slows it
+    True
+    >>> SubIterations().to_dict()
+    {'coupling': 'subiterations', 'tol': 1e-09, 'max_iter': 50, 'relaxation': 0.5}
     """
 
     tol: float = 1e-9
@@ -211,7 +316,44 @@ def aitken_iterate(trial, a0: np.ndarray, w0: float, dt: float, options: SubIter
 
 
 def make_coupling(spec: dict | str | None):
-    """Coupling scheme from a name, a dict written by ``to_dict``, or a scheme."""
+    """Coupling scheme from a name, a dict written by ``to_dict``, or a scheme.
+
+    Parameters
+    ----------
+    spec : dict, str, ExplicitCoupling, SubIterations or None
+        ``"explicit"`` or None (the paper's scheme), ``"subiterations"``, a
+        dict ``{"coupling": name, ...options}``, or a scheme (returned as is).
+
+    Returns
+    -------
+    ExplicitCoupling or SubIterations
+        The scheme.
+
+    Raises
+    ------
+    ValueError
+        If the name or an option is not valid.
+
+    See Also
+    --------
+    nhswim.cfd.ExplicitCoupling, nhswim.cfd.SubIterations : The schemes.
+    nhswim.cfd.coupling_config : The validated JSON form of a case.
+
+    Examples
+    --------
+    >>> from nhswim.cfd import make_coupling
+    >>> make_coupling(None)
+    ExplicitCoupling(added_mass=None)
+    >>> c = make_coupling({"coupling": "subiterations", "tol": 1e-8})
+    >>> c.tol, c.max_iter, make_coupling(c.to_dict()) == c
+    (1e-08, 50, True)
+    >>> make_coupling({"coupling": "explicit", "added_mass": 0.8}).added_mass
+    (0.8, 0.8, 0.8)
+    >>> make_coupling("implicit")
+    Traceback (most recent call last):
+    ...
+    ValueError: coupling = 'implicit' is not one of ('explicit', 'subiterations')
+    """
     if isinstance(spec, ExplicitCoupling | SubIterations):
         return spec
     if spec is None or spec == "explicit":
@@ -258,6 +400,44 @@ class ImmersedFlow:
         name, moments about each body's pivot.
     iterations : int
         Flow steps taken by the last step (1 unless sub-iterating).
+
+    See Also
+    --------
+    nhswim.cfd.ImmersedBoundary : The forcing it installs in the solver.
+    nhswim.cfd.Body : The bodies.
+    nhswim.cfd.ExplicitCoupling, nhswim.cfd.SubIterations : Schemes for free bodies.
+    nhswim.cfd.ControlVolume : The same loads from a momentum balance.
+    nhswim.cfd.ImmersedCase : The case-file form of a flow with bodies.
+
+    Examples
+    --------
+    A fixed cylinder of diameter 1 in a unit stream on a 24 x 16 grid,
+    advanced to ``t = 0.05`` with steps of at most 0.02 (the last one
+    shortened): the drag is positive and the lift zero by symmetry:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Circle, Grid, ImmersedFlow,
+    ...                         Solver, uniform_axis)
+    >>> grid = Grid(uniform_axis(24, -3.0, 3.0), uniform_axis(16, -2.0, 2.0))
+    >>> solver = Solver(grid, BoundaryConditions(), nu=0.05, inflow=1.0, dt=0.02)
+    >>> s = solver.state_from_functions(lambda x, y: 1.0 + 0 * x, lambda x, y: 0 * x)
+    >>> flow = ImmersedFlow(solver, [Body(Circle(0.5), name="cyl")])
+    >>> s = flow.advance(s, 0.05)
+    >>> round(s.t, 12), s.step, flow.iterations
+    (0.05, 3, 1)
+    >>> load = flow.loads["cyl"]
+    >>> bool(load.fx > 0), bool(abs(load.fy) < 1e-9), round(load.t, 12)
+    (True, True, 0.05)
+
+    A body towed at speed 1 and spinning at 2 rad per unit time moves no
+    point of its box ``[-0.5, 0.5]^2`` faster than ``1 + 2 sqrt(0.5)``:
+
+    >>> import math
+    >>> from nhswim.cfd import PrescribedMotion
+    >>> solver = Solver(grid, BoundaryConditions(), nu=0.05, inflow=1.0, dt=0.02)
+    >>> towed = PrescribedMotion(x=lambda t: t, theta=lambda t: 2.0 * t)
+    >>> flow = ImmersedFlow(solver, [Body(Circle(0.5), towed, name="cyl")])
+    >>> round(flow.body_speed(0.0), 6), round(1 + 2 * math.sqrt(0.5), 6)
+    (2.414214, 2.414214)
     """
 
     def __init__(self, solver: Solver, bodies, *, coupling=None, width: float = 1.0,
