@@ -106,6 +106,43 @@ def motion_config(d: dict | None, where: str = "motion") -> dict:
 
     ``None`` means ``{"kind": "fixed"}`` at the origin.  Missing keys get
     their defaults; unknown keys raise :class:`ValueError` naming them.
+
+    Parameters
+    ----------
+    d : dict or None
+        A motion description (the module docstring lists the kinds and keys).
+    where : str
+        Name of the description in error messages.
+
+    Returns
+    -------
+    dict
+        The description with every key of its kind, numbers as floats and
+        a single harmonic ``frequency`` repeated for the three degrees of
+        freedom.
+
+    Raises
+    ------
+    ValueError
+        If the kind, a key or a value is not valid (named in the message).
+
+    See Also
+    --------
+    nhswim.cfd.motion_from_config : The motion of a description.
+    nhswim.cfd.body_config : A body description, with its motion.
+
+    Examples
+    --------
+    >>> from nhswim.cfd import motion_config
+    >>> motion_config(None)
+    {'kind': 'fixed', 'position': [0.0, 0.0], 'theta': 0.0}
+    >>> d = motion_config({"kind": "harmonic", "amplitude": [0, 0.2, 0], "frequency": 0.5})
+    >>> d["amplitude"], d["frequency"], d["phase"]
+    ([0.0, 0.2, 0.0], [0.5, 0.5, 0.5], [0.0, 0.0, 0.0])
+    >>> motion_config({"kind": "towed", "speed": 1.0})
+    Traceback (most recent call last):
+    ...
+    ValueError: motion: keys ['speed'] are not valid for kind 'towed'; valid: [...'velocity']
     """
     d = {"kind": "fixed"} if d is None else dict(d)
     kind = d.pop("kind", None)
@@ -213,7 +250,48 @@ def _prescribed(d: dict) -> PrescribedMotion:
 
 
 def motion_from_config(d: dict) -> Motion:
-    """The :class:`~nhswim.cfd.motion.Motion` of a motion description."""
+    """The :class:`~nhswim.cfd.motion.Motion` of a motion description.
+
+    Parameters
+    ----------
+    d : dict or None
+        A motion description (checked by :func:`motion_config`).
+
+    Returns
+    -------
+    Motion
+        A :class:`~nhswim.cfd.motion.PrescribedMotion` with exact rates, or a
+        :class:`~nhswim.cfd.motion.FreeMotion` for ``kind = "free"``.
+
+    See Also
+    --------
+    nhswim.cfd.motion_config : Validates the description.
+    nhswim.cfd.PrescribedMotion, nhswim.cfd.FreeMotion : The motions built.
+    nhswim.cfd.body_from_config : A body with its motion.
+
+    Examples
+    --------
+    A heave ``y(t) = 0.2 sin(pi t)``: the closed-form velocity matches a
+    central difference of the position, ``0.2 pi cos(0.3 pi)`` at ``t = 0.3``:
+
+    >>> import math
+    >>> from nhswim.cfd import motion_from_config
+    >>> m = motion_from_config({"kind": "harmonic", "amplitude": [0, 0.2, 0], "frequency": 0.5})
+    >>> t, h = 0.3, 1e-5
+    >>> dy = (m.kinematics(t + h).y - m.kinematics(t - h).y) / (2 * h)
+    >>> round(m.kinematics(t).v, 6), round(dy, 6), round(0.2 * math.pi * math.cos(0.3 * math.pi), 6)
+    (0.369316, 0.369316, 0.369316)
+
+    A spin pulse of peak rate 0.5 over 2 time units leaves the body turned by
+    ``omega duration / 2 = 0.5`` rad:
+
+    >>> m = motion_from_config({"kind": "spin_pulse", "omega": 0.5, "start": 2.0,
+    ...                         "duration": 2.0})
+    >>> round(m.kinematics(1.0).theta, 12), round(m.kinematics(5.0).theta, 12)
+    (0.0, 0.5)
+    >>> type(motion_from_config({"kind": "free", "mass": 1.0})).__name__
+    'FreeMotion'
+    """
     d = motion_config(d)
     if d["kind"] != "free":
         return _prescribed(d)
@@ -226,7 +304,51 @@ def motion_from_config(d: dict) -> Motion:
 
 
 def body_config(d: dict, where: str = "bodies[0]") -> dict:
-    """Complete, validated body description (see the module docstring)."""
+    """Complete, validated body description (see the module docstring).
+
+    Parameters
+    ----------
+    d : dict
+        ``name`` (an identifier), ``shape`` (:meth:`Shape.to_dict
+        <nhswim.cfd.bodies.Shape.to_dict>` form), optionally ``motion`` and
+        ``reference_length`` with ``reference_speed``.
+    where : str
+        Name of the description in error messages.
+
+    Returns
+    -------
+    dict
+        The description with the shape's and the motion's defaults filled in
+        (JSON-serialisable).
+
+    Raises
+    ------
+    ValueError
+        If a key or value is not valid (named in the message).
+
+    See Also
+    --------
+    nhswim.cfd.bodies_config : A list of them, with unique names.
+    nhswim.cfd.body_from_config : The body of a description.
+    nhswim.cfd.motion_config : Its motion part.
+    nhswim.cfd.shape_from_dict : Its shape part.
+
+    Examples
+    --------
+    The completed description survives a JSON round trip unchanged:
+
+    >>> import json
+    >>> from nhswim.cfd import body_config
+    >>> d = body_config({"name": "cyl", "shape": {"shape": "circle", "radius": 0.5}})
+    >>> d["shape"], d["motion"]["kind"], d["reference_length"]
+    ({'shape': 'circle', 'radius': 0.5, 'centre': [0.0, 0.0]}, 'fixed', None)
+    >>> body_config(json.loads(json.dumps(d))) == d
+    True
+    >>> body_config({**d, "reference_length": 1.0})
+    Traceback (most recent call last):
+    ...
+    ValueError: bodies[0]: give both reference_length and reference_speed or neither
+    """
     if not isinstance(d, dict):
         raise ValueError(f"{where} = {d!r} is not a dict with name, shape and motion")
     valid = {"name", "shape", "motion", "reference_length", "reference_speed"}
@@ -256,7 +378,41 @@ def body_config(d: dict, where: str = "bodies[0]") -> dict:
 
 
 def bodies_config(bodies) -> list[dict] | None:
-    """Validated list of body descriptions (``None`` stays ``None``); names must be unique."""
+    """Validated list of body descriptions (``None`` stays ``None``); names must be unique.
+
+    Parameters
+    ----------
+    bodies : list of dict or None
+        Body descriptions (:func:`body_config`).
+
+    Returns
+    -------
+    list of dict or None
+        The completed descriptions, in order.
+
+    Raises
+    ------
+    ValueError
+        If the list is empty, a description is not valid or two names repeat.
+
+    See Also
+    --------
+    nhswim.cfd.body_config : One description.
+    nhswim.cfd.ImmersedCase : Steps a solver with these bodies.
+
+    Examples
+    --------
+    >>> from nhswim.cfd import bodies_config
+    >>> disc = {"name": "a", "shape": {"shape": "circle", "radius": 0.5}}
+    >>> [b["name"] for b in bodies_config([disc, {**disc, "name": "b"}])]
+    ['a', 'b']
+    >>> bodies_config(None) is None
+    True
+    >>> bodies_config([disc, disc])
+    Traceback (most recent call last):
+    ...
+    ValueError: bodies: names must be unique, got ['a', 'a']
+    """
     if bodies is None:
         return None
     if not isinstance(bodies, list | tuple) or not bodies:
@@ -269,7 +425,40 @@ def bodies_config(bodies) -> list[dict] | None:
 
 
 def coupling_config(spec) -> dict:
-    """Normalised coupling description: ``{"coupling": "explicit"}`` or the sub-iterations'."""
+    """Normalised coupling description: ``{"coupling": "explicit"}`` or the sub-iterations'.
+
+    Parameters
+    ----------
+    spec : dict, str, ExplicitCoupling, SubIterations or None
+        Anything :func:`~nhswim.cfd.coupling.make_coupling` accepts.
+
+    Returns
+    -------
+    dict
+        The scheme's JSON form, every option filled in.
+
+    Raises
+    ------
+    ValueError
+        If the scheme or an option is not valid.
+
+    See Also
+    --------
+    nhswim.cfd.make_coupling : The scheme of a description.
+    nhswim.cfd.ExplicitCoupling, nhswim.cfd.SubIterations : The schemes.
+
+    Examples
+    --------
+    >>> from nhswim.cfd import coupling_config
+    >>> coupling_config(None)
+    {'coupling': 'explicit'}
+    >>> coupling_config({"coupling": "subiterations", "max_iter": 20})
+    {'coupling': 'subiterations', 'tol': 1e-09, 'max_iter': 20, 'relaxation': 0.5}
+    >>> coupling_config({"coupling": "explicit", "gain": 1})
+    Traceback (most recent call last):
+    ...
+    ValueError: coupling = {'coupling': 'explicit', 'gain': 1}: ...'gain'
+    """
     try:
         return make_coupling(spec).to_dict()
     except TypeError as exc:
@@ -277,7 +466,36 @@ def coupling_config(spec) -> dict:
 
 
 def body_from_config(d: dict) -> Body:
-    """The :class:`~nhswim.cfd.bodies.Body` of a body description."""
+    """The :class:`~nhswim.cfd.bodies.Body` of a body description.
+
+    Parameters
+    ----------
+    d : dict
+        A body description (checked by :func:`body_config`).
+
+    Returns
+    -------
+    Body
+        The shape on its motion, named ``d["name"]``.
+
+    See Also
+    --------
+    nhswim.cfd.body_config : Validates the description.
+    nhswim.cfd.motion_from_config : Its motion.
+    nhswim.cfd.Body : What it returns.
+
+    Examples
+    --------
+    A disc of radius 0.5 heaving as ``y = 0.2 sin(pi t)`` is centred at
+    ``(0, 0.2)`` at ``t = 0.5``, so the point ``(0, 1.2)`` is 0.5 outside:
+
+    >>> from nhswim.cfd import body_from_config
+    >>> body = body_from_config({
+    ...     "name": "disc", "shape": {"shape": "circle", "radius": 0.5},
+    ...     "motion": {"kind": "harmonic", "amplitude": [0, 0.2, 0], "frequency": 0.5}})
+    >>> body.name, round(float(body.sdf(0.0, 1.2, t=0.5)), 12)
+    ('disc', 0.5)
+    """
     d = body_config(d)
     return Body(shape_from_dict(d["shape"]), motion_from_config(d["motion"]), name=d["name"])
 
@@ -299,6 +517,39 @@ class ImmersedCase:
         Coupling of free bodies (:func:`coupling_config`).
     width : float
         Smoothing half-width of the solid fractions, in cells.
+
+    See Also
+    --------
+    nhswim.cfd.build_case : Returns one for a case with bodies.
+    nhswim.cfd.ImmersedFlow : The stepper inside.
+    nhswim.cfd.bodies_config, nhswim.cfd.coupling_config : Its descriptions.
+
+    Examples
+    --------
+    A fixed cylinder of diameter 1 in a unit stream on a 24 x 16 grid, with
+    reference length and speed 1 so that the diagnostics carry
+    ``cd = 2 fx / (U^2 D)`` and ``cl``, zero by symmetry; the solid fraction
+    covers about the disc's area ``pi / 4``:
+
+    >>> import math
+    >>> from nhswim.cfd import BoundaryConditions, Grid, ImmersedCase, Solver, uniform_axis
+    >>> grid = Grid(uniform_axis(24, -3.0, 3.0), uniform_axis(16, -2.0, 2.0))
+    >>> solver = Solver(grid, BoundaryConditions(), nu=0.05, inflow=1.0, dt=0.02)
+    >>> s = solver.state_from_functions(lambda x, y: 1.0 + 0 * x, lambda x, y: 0 * x)
+    >>> case = ImmersedCase(solver, [{"name": "cyl",
+    ...                               "shape": {"shape": "circle", "radius": 0.5},
+    ...                               "reference_length": 1.0, "reference_speed": 1.0}])
+    >>> for _ in range(2):
+    ...     s = case.step(s)
+    >>> diag = case.diagnostics(s)
+    >>> bool(abs(diag["cyl_cd"] - 2 * diag["cyl_fx"]) < 1e-12), bool(abs(diag["cyl_cl"]) < 1e-9)
+    (True, True)
+    >>> "cyl_x" in diag  # a fixed body reports no placement
+    False
+    >>> round(float(case.solid_fraction(s.t).sum()) * 0.25**2, 1), round(math.pi / 4, 1)
+    (0.8, 0.8)
+    >>> sorted(case.state_dict())
+    ['free', 'iterations', 'loads']
     """
 
     def __init__(self, solver: Solver, bodies: list[dict], *, coupling=None,
