@@ -71,6 +71,49 @@ class SlotCarFlow:
     interior : str
         How the fin's load takes the momentum of the fluid inside it
         (``"fields"`` or ``"rigid"``, see :class:`~nhswim.cfd.coupling.ImmersedFlow`).
+
+
+    See Also
+    --------
+    nhswim.cfd.SlotCarGeometry : Lengths, fin, mass and inertia.
+    nhswim.cfd.FinMotion : The imposed stroke of body 2 and the fin.
+    nhswim.cfd.RotationState : The free ``theta`` and swimming speed ``U``.
+    nhswim.cfd.ImmersedFlow : The flow step and the fin's load.
+    nhswim.cfd.ExplicitCoupling, nhswim.cfd.SubIterations : The coupling schemes.
+    nhswim.cfd.slotcar_case : The configurations of the paper's runs.
+
+    Examples
+    --------
+    The slot car on a coarse grid, before its first step (stepping builds
+    the fin's distance table, which needs a grid fine near the fin): the
+    swimming speed is the inflow, the stroke ``phi = a sin(2 pi t / T)``
+    starts at zero with body 2 turning at ``2 pi a / T``, so the middle of
+    body 2 (``L2 / 2`` from the joint) meets the stream at
+    ``-atan(2 pi a L2 / (2 T U))``:
+
+    >>> import math
+    >>> from nhswim.cfd import (BoundaryConditions, Grid, SlotCarFlow, SlotCarGeometry,
+    ...                         Solver, uniform_axis)
+    >>> grid = Grid(uniform_axis(24, -1.0, 2.0), uniform_axis(16, -1.0, 1.0))
+    >>> solver = Solver(grid, BoundaryConditions(), nu=0.01, inflow=1.0)
+    >>> geometry = SlotCarGeometry()
+    >>> car = SlotCarFlow(solver, geometry, amplitude=0.5, period=1.0)
+    >>> s = solver.state_from_functions(lambda x, y: 1.0 + 0 * x, lambda x, y: 0 * x)
+    >>> d = car.fin_diagnostics(s)
+    >>> d["U"], solver.inflow_at(0.0), d["phi"], d["iterations"]
+    (1.0, 1.0, 0.0, 0)
+    >>> round(d["omega2"], 9), round(2 * math.pi * 0.5 / 1.0, 9)
+    (3.141592654, 3.141592654)
+    >>> round(d["alpha_mid"], 6), round(-math.atan(math.pi * geometry.L2 / 2), 6)
+    (-0.481937, -0.481937)
+
+    The joint sits at ``L1 / 2`` from the anchor, and a step is at most
+    ``T / 50``:
+
+    >>> round(car.motion.kinematics(0.0).x, 12), round(geometry.L1 / 2, 12)
+    (0.3335, 0.3335)
+    >>> car.choose_dt(s) <= 1.0 / 50
+    True
     """
 
     def __init__(self, solver: Solver, geometry: SlotCarGeometry, amplitude: float,
