@@ -622,7 +622,7 @@ def _naca_table(chord: float, thickness: float, leading_edge: float, margin: flo
 
 
 def shape_from_dict(d: dict) -> Shape:
-    """Inverse of :meth:`Shape.to_dict`.
+    """Inverse of ``Shape.to_dict``.
 
     Parameters
     ----------

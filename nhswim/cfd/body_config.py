@@ -250,18 +250,18 @@ def _prescribed(d: dict) -> PrescribedMotion:
 
 
 def motion_from_config(d: dict) -> Motion:
-    """The :class:`~nhswim.cfd.motion.Motion` of a motion description.
+    """The :class:`~nhswim.cfd.Motion` of a motion description.
 
     Parameters
     ----------
     d : dict or None
-        A motion description (checked by :func:`motion_config`).
+        A motion description (checked by :func:`~nhswim.cfd.motion_config`).
 
     Returns
     -------
     Motion
-        A :class:`~nhswim.cfd.motion.PrescribedMotion` with exact rates, or a
-        :class:`~nhswim.cfd.motion.FreeMotion` for ``kind = "free"``.
+        A :class:`~nhswim.cfd.PrescribedMotion` with exact rates, or a
+        :class:`~nhswim.cfd.FreeMotion` for ``kind = "free"``.
 
     See Also
     --------
@@ -309,8 +309,8 @@ def body_config(d: dict, where: str = "bodies[0]") -> dict:
     Parameters
     ----------
     d : dict
-        ``name`` (an identifier), ``shape`` (:meth:`Shape.to_dict
-        <nhswim.cfd.bodies.Shape.to_dict>` form), optionally ``motion`` and
+        ``name`` (an identifier), ``shape`` (the form of ``Shape.to_dict``,
+        :func:`~nhswim.cfd.shape_from_dict`), optionally ``motion`` and
         ``reference_length`` with ``reference_speed``.
     where : str
         Name of the description in error messages.
@@ -383,7 +383,7 @@ def bodies_config(bodies) -> list[dict] | None:
     Parameters
     ----------
     bodies : list of dict or None
-        Body descriptions (:func:`body_config`).
+        Body descriptions (:func:`~nhswim.cfd.body_config`).
 
     Returns
     -------
@@ -430,7 +430,7 @@ def coupling_config(spec) -> dict:
     Parameters
     ----------
     spec : dict, str, ExplicitCoupling, SubIterations or None
-        Anything :func:`~nhswim.cfd.coupling.make_coupling` accepts.
+        Anything :func:`~nhswim.cfd.make_coupling` accepts.
 
     Returns
     -------
@@ -466,12 +466,12 @@ def coupling_config(spec) -> dict:
 
 
 def body_from_config(d: dict) -> Body:
-    """The :class:`~nhswim.cfd.bodies.Body` of a body description.
+    """The :class:`~nhswim.cfd.Body` of a body description.
 
     Parameters
     ----------
     d : dict
-        A body description (checked by :func:`body_config`).
+        A body description (checked by :func:`~nhswim.cfd.body_config`).
 
     Returns
     -------

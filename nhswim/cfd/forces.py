@@ -104,7 +104,7 @@ class ControlVolume:
     See Also
     --------
     nhswim.cfd.ImmersedFlow : The flow whose bodies it balances.
-    nhswim.cfd.BodyLoad : What :meth:`end` returns.
+    nhswim.cfd.BodyLoad : What ``end`` returns.
     nhswim.cfd.chord_distribution : The load of one body along a chord.
 
     Notes
@@ -136,7 +136,7 @@ class ControlVolume:
     --------
     A fixed cylinder of diameter 1 in a unit stream on a 24 x 16 grid: the
     surface integrals around a box agree with the load that
-    :class:`~nhswim.cfd.coupling.ImmersedFlow` takes from the forcing and the
+    :class:`~nhswim.cfd.ImmersedFlow` takes from the forcing and the
     fluid inside the body, to round-off on a uniform grid (see the Notes),
     while the lift is zero by symmetry:
 
@@ -532,7 +532,7 @@ def centre_of_pressure(ib: ImmersedBoundary, name: str, origin: tuple[float, flo
     Raises
     ------
     TypeError
-        If ``ib`` is not an :class:`~nhswim.cfd.ibm.ImmersedBoundary`.
+        If ``ib`` is not an :class:`~nhswim.cfd.ImmersedBoundary`.
     ValueError
         If no forcing step has been taken for body ``name``.
 
@@ -600,7 +600,7 @@ def chord_distribution(ib: ImmersedBoundary, name: str, origin: tuple[float, flo
     Raises
     ------
     TypeError
-        If ``ib`` is not an :class:`~nhswim.cfd.ibm.ImmersedBoundary`.
+        If ``ib`` is not an :class:`~nhswim.cfd.ImmersedBoundary`.
     ValueError
         If no forcing step has been taken for body ``name``, or ``edges`` or
         ``angle`` are not valid.

@@ -267,7 +267,7 @@ class ImmersedBoundary:
     --------
     nhswim.cfd.smoothed_heaviside : The solid fraction of a face.
     nhswim.cfd.Patch : The forced faces of one body and component.
-    nhswim.cfd.BodyLoad : What :meth:`load` returns.
+    nhswim.cfd.BodyLoad : What ``load`` returns.
     nhswim.cfd.ImmersedFlow : Steps a solver with this forcing and the bodies' loads.
 
     Notes

@@ -126,17 +126,17 @@ class Kinematics:
 
 
 class Motion:
-    """Base class of rigid motions: :meth:`kinematics` at a time.
+    """Base class of rigid motions: ``kinematics(t)`` at a time ``t``.
 
     See Also
     --------
     nhswim.cfd.PrescribedMotion : Placement given as functions of time.
     nhswim.cfd.FreeMotion : Free degrees of freedom moved by the loads.
-    nhswim.cfd.Kinematics : What :meth:`kinematics` returns.
+    nhswim.cfd.Kinematics : What ``kinematics`` returns.
 
     Examples
     --------
-    A subclass needs only :meth:`kinematics`; here the pivot runs round the
+    A subclass needs only ``kinematics``; here the pivot runs round the
     unit circle at unit angular speed, so its speed is 1 and its
     acceleration points to the centre with magnitude 1:
 
@@ -194,7 +194,7 @@ class PrescribedMotion(Motion):
     See Also
     --------
     nhswim.cfd.FreeMotion : Degrees of freedom moved by the fluid loads.
-    nhswim.cfd.Kinematics : What :meth:`kinematics` returns.
+    nhswim.cfd.Kinematics : What ``kinematics`` returns.
     nhswim.cfd.motion_from_config : The prescribed kinds of a case file.
 
     Examples
