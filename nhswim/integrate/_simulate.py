@@ -89,8 +89,9 @@ class SimulationResult(SteadyStateAttributes):
     model_kind: str
     steady_tol: float
     resolution: float = math.nan
-    _last: SteadyState = field(repr=False, default_factory=SteadyState.missing)
-    _stroke: tuple[np.ndarray, ...] = field(repr=False, default=())
+    # set by simulate after construction (init=False: not constructor arguments)
+    _last: SteadyState = field(init=False, repr=False, default_factory=SteadyState.missing)
+    _stroke: tuple[np.ndarray, ...] = field(init=False, repr=False, default=())
 
     def require_steady(self) -> SteadyState:
         """The steady state, or :class:`~nhswim.SteadyStateNotReached`."""
@@ -318,7 +319,7 @@ def simulate(
         )
     if t_eval is not None:
         frame = frame.set_index("t").loc[np.sort(t_eval)].reset_index()
-    return SimulationResult(
+    result = SimulationResult(
         frame=frame,
         steady=steady,
         periods_to_steady=periods_to_steady,
@@ -329,9 +330,10 @@ def simulate(
         model_kind=model.kind,
         steady_tol=steady_tol,
         resolution=float(resolution),
-        _last=last,
-        _stroke=_last_stroke(on_grid, n),
     )
+    result._last = last
+    result._stroke = _last_stroke(on_grid, n)
+    return result
 
 
 # ------------------------------------------------------------- the run

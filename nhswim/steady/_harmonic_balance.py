@@ -123,8 +123,9 @@ class HarmonicBalanceResult(SteadyStateAttributes):
     model_kind: str
     solve_time: float
     steady_state: SteadyState = field(repr=False)
-    _vector: np.ndarray = field(repr=False)
-    _model: SlotCarModel = field(repr=False)
+    # set by harmonic_balance after construction (init=False: not constructor arguments)
+    _vector: np.ndarray = field(init=False, repr=False)
+    _model: SlotCarModel = field(init=False, repr=False)
 
     @property
     def fourier(self) -> pd.DataFrame:
@@ -456,7 +457,7 @@ def harmonic_balance(
         raise ConvergenceError(what, status, iterations, max_res)
 
     vec = _from_unknowns(x, H, hold_speed)
-    return HarmonicBalanceResult(
+    result = HarmonicBalanceResult(
         coefficients=_coefficient_table(vec, H),
         harmonics=H,
         hold_speed=hold_speed,
@@ -469,9 +470,11 @@ def harmonic_balance(
         model_kind=model.kind,
         solve_time=elapsed,
         steady_state=_summary(model, vec, H),
-        _vector=vec,
-        _model=model,
     )
+    # frozen: the private fields are set as dataclasses' own __init__ sets fields
+    object.__setattr__(result, "_vector", vec)
+    object.__setattr__(result, "_model", model)
+    return result
 
 
 def _solver_options(solver: str, tol, options: Mapping | None) -> tuple[dict, float]:

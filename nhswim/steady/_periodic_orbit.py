@@ -126,9 +126,10 @@ class PeriodicOrbit(SteadyStateAttributes):
     status: str
     iterations: int
     solve_time: float
-    _model: Waveforms = field(repr=False)
-    _floquet: str | None = field(default="collocation", repr=False)
-    _lazy: dict = field(default_factory=dict, repr=False)
+    # set by the solver after construction (init=False: not constructor arguments)
+    _model: Waveforms = field(init=False, repr=False)
+    _floquet: str | None = field(init=False, default="collocation", repr=False)
+    _lazy: dict = field(init=False, default_factory=dict, repr=False)
 
     def __getattr__(self, name):
         # the steady-state fields read as attributes (SteadyStateAttributes);
@@ -451,7 +452,7 @@ def _make_orbit(model, prob, sol: _Solution, floquet, verify, harmonics) -> Peri
         per_err = float(np.max(np.abs(end - X0))) if verify else math.nan
         if floquet == "idas":
             lazy["multipliers"] = mult_idas
-    return PeriodicOrbit(
+    orbit = PeriodicOrbit(
         params=p,
         model_kind=model.kind,
         problem=prob,
@@ -463,10 +464,9 @@ def _make_orbit(model, prob, sol: _Solution, floquet, verify, harmonics) -> Peri
         status=sol.status,
         iterations=sol.iterations,
         solve_time=sol.elapsed,
-        _model=model,
-        _floquet=floquet,
-        _lazy=lazy,
     )
+    orbit._model, orbit._floquet, orbit._lazy = model, floquet, lazy
+    return orbit
 
 
 def _orbit_measures(model: Waveforms, prob: OrbitProblem, w, harmonics: int):
