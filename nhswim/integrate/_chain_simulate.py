@@ -57,6 +57,30 @@ class ChainSimulationResult:
         Heading change over the last stroke per period, rad/s.
     stats : dict
         IDAS statistics.
+
+    See Also
+    --------
+    nhswim.integrate.simulate_chain : The run that returns it.
+    nhswim.steady.ChainOrbit : The steady stroke found directly.
+    nhswim.SimulationResult : The slot car's counterpart.
+
+    Examples
+    --------
+    The paper's slot car as a chain swimmer, run to its steady stroke:
+    over a periodic stroke the actuation's mean power is dissipated by the
+    drag (the energy of the swimmer returns to its start).
+
+    >>> from nhswim import Params
+    >>> from nhswim.integrate import simulate_chain
+    >>> from nhswim.model import ChainModel, slot_car_spec
+    >>> run = simulate_chain(
+    ...     ChainModel(slot_car_spec(Params.table1())), periods=80, samples_per_period=16
+    ... )
+    >>> run.steady, abs(run.turning_rate) < 1e-9  # rad/s: a slot head does not turn
+    (True, True)
+    >>> eff = run.require_steady()
+    >>> print(f"{eff.mean_input_power:.6f} {-eff.mean_drag_power:.6f}")  # W
+    0.243191 0.243191
     """
 
     frame: pd.DataFrame
@@ -177,7 +201,7 @@ def simulate_chain(
     periods : int
         Strokes to integrate (>= 1).
     initial : mapping, optional
-        Initial values of state entries by name (:attr:`ChainModel.state_names`);
+        Initial values of state entries by name (``model.state_names``);
         the others are zero.
     samples_per_period : int
         Regular output samples per stroke (>= 8).
@@ -200,6 +224,28 @@ def simulate_chain(
     TypeError, ValueError
         On a bad argument, named with its allowed range (as for
         :func:`nhswim.simulate`).
+
+    See Also
+    --------
+    nhswim.simulate : The slot car's run (it hands a ``ChainModel`` over to this).
+    nhswim.steady.chain_orbit : The steady stroke directly, by collocation.
+    nhswim.integrate.ChainSimulationResult : What it returns.
+
+    Examples
+    --------
+    The slot car of Table 1 as a chain swimmer follows the same transient
+    from rest as the slot-car model: after ten strokes the mean speeds
+    agree to nine digits.
+
+    >>> from nhswim import Params, SlotCarModel, simulate
+    >>> from nhswim.integrate import simulate_chain
+    >>> from nhswim.model import ChainModel, slot_car_spec
+    >>> chain = simulate_chain(
+    ...     ChainModel(slot_car_spec(Params.table1())), periods=10, samples_per_period=16
+    ... )
+    >>> slot = simulate(SlotCarModel(Params.table1()), periods=10, samples_per_period=16)
+    >>> print(f"{chain.mean_speed:.9f} {slot.cycle['U'].iloc[-1]:.9f}")  # m/s
+    0.482595464 0.482595464
     """
     if not isinstance(model, ChainModel):
         raise TypeError(f"model must be a ChainModel, got {type(model).__name__}")

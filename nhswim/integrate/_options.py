@@ -25,16 +25,45 @@ class IDASOptions:
         Relative tolerance (0 < rtol < 1).
     atol : float
         Absolute tolerance, in the units of each state (m, m/s, rad)
-        (:data:`MIN_ATOL` = 1e-30 <= atol < inf). IDAS weights errors by
+        (``MIN_ATOL`` = 1e-30 <= atol < inf). IDAS weights errors by
         ``1 / (rtol |y| + atol)`` and squares the weighted errors: from a
         state at rest, an ``atol`` below about 1e-154 makes that square
         overflow and the run hang (measured: ``atol = 1e-100`` fails at once
         with too much work, ``1e-200`` did not finish).
     max_steps : int
         Most internal steps between two output times (1 to
-        :data:`MAX_STEPS` = 2**31 - 1, SUNDIALS' ``mxstep`` as a 32-bit int).
+        ``MAX_STEPS`` = 2**31 - 1, SUNDIALS' ``mxstep`` as a 32-bit int).
     max_order : int
         Highest BDF order (1 to 5).
+
+    Raises
+    ------
+    TypeError
+        On a value of the wrong type, named.
+    ValueError
+        On a value out of its range, named with the range.
+
+    See Also
+    --------
+    nhswim.simulate : Takes them as ``options`` (``rtol``, ``atol`` override them).
+    nhswim.integrate.simulate_chain : The same for a chain swimmer.
+
+    Examples
+    --------
+    Ten strokes from rest with tolerances looser by four decades: the last
+    stroke's mean speed agrees with the default run to six digits.
+
+    >>> from nhswim import IDASOptions, Params, SlotCarModel, simulate
+    >>> model = SlotCarModel(Params.table1())
+    >>> loose = IDASOptions(rtol=1e-6, atol=1e-8)
+    >>> u_loose = simulate(model, periods=10, samples_per_period=16, options=loose).cycle["U"]
+    >>> u_tight = simulate(model, periods=10, samples_per_period=16).cycle["U"]
+    >>> print(f"{u_loose.iloc[-1]:.6f} {u_tight.iloc[-1]:.6f}")  # m/s
+    0.482595 0.482595
+    >>> IDASOptions(atol=1e-200)
+    Traceback (most recent call last):
+    ...
+    ValueError: atol = 1e-200 is out of range: must be >= 1e-30 and finite
     """
 
     rtol: float = 1e-10

@@ -77,6 +77,33 @@ class SimulationResult(SteadyStateAttributes):
         sample is dropped: round-off when ``samples_per_period`` resolves
         the stroke (a :class:`~nhswim.ResolutionWarning` is issued when it
         exceeds ``max(1e-9, steady_tol / 10)``).
+
+    See Also
+    --------
+    nhswim.simulate : The run that returns it.
+    nhswim.SteadyState : The record of ``steady_state``.
+    nhswim.PeriodicOrbit : The steady stroke found directly.
+
+    Examples
+    --------
+    Ten strokes from rest, with the energy columns: the head is still
+    speeding up, so the steady values are NaN and :meth:`last_stroke` gives
+    the unconverged ones; the work of the imposed tail motion and of the
+    drag equals the change of kinetic energy (to the integrator's tolerance).
+
+    >>> import math
+    >>> from nhswim import Params, SlotCarModel, simulate
+    >>> run = simulate(
+    ...     SlotCarModel(Params.table1()), periods=10, samples_per_period=16, energy=True
+    ... )
+    >>> run.steady, math.isnan(run.U_s), len(run.frame), len(run.cycle)
+    (False, True, 161, 10)
+    >>> print(f"{run.last_stroke().U_s:.3f}")  # m/s, still rising
+    0.483
+    >>> f = run.frame
+    >>> balance = (f.W_in + f.W_drag - (f["T"] - f["T"][0])).abs().max()
+    >>> bool(balance < 1e-6 * f.W_in.iloc[-1])  # J
+    True
     """
 
     frame: pd.DataFrame
@@ -269,6 +296,34 @@ def simulate(
     IntegrationError
         When IDAS fails; says the time reached and why. No partial result
         is returned.
+
+    See Also
+    --------
+    nhswim.periodic_orbit : The steady stroke directly, by collocation.
+    nhswim.harmonic_balance : The steady stroke as a Fourier series.
+    nhswim.continuation : Steady strokes along a parameter.
+    nhswim.integrate.simulate_chain : The same for a chain swimmer.
+    nhswim.IDASOptions : The integrator's tolerances.
+
+    Examples
+    --------
+    A run from rest settles on the periodic orbit: the last stroke's mean
+    speed agrees with the collocation orbit to nine digits, and the
+    stroke-to-stroke change of the mean speed shrinks by the orbit's
+    largest Floquet multiplier per stroke.
+
+    >>> import numpy as np
+    >>> from nhswim import Params, SlotCarModel, periodic_orbit, simulate
+    >>> model = SlotCarModel(Params.table1())
+    >>> run = simulate(model, periods=100, samples_per_period=16)
+    >>> run.steady
+    True
+    >>> orbit = periodic_orbit(model, elements=10, degree=4, solver="newton")
+    >>> print(f"{run.U_s:.9f} {orbit.U_s:.9f}")  # m/s
+    0.567999669 0.567999669
+    >>> dU = np.diff(run.cycle["U"].to_numpy())
+    >>> print(f"{dU[50] / dU[49]:.4f} {np.abs(orbit.floquet_multipliers).max():.4f}")
+    0.7923 0.7923
     """
     if isinstance(model, ChainModel):
         from nhswim.integrate._chain_simulate import simulate_chain

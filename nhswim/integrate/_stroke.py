@@ -64,6 +64,36 @@ class SteadyState:
     theta_amplitude : float
         Alias of ``theta_first_harmonic_amplitude`` (its name before
         version 0.2, kept so that code and tables using it keep working).
+
+    See Also
+    --------
+    nhswim.SimulationResult : A run's steady state (``steady_state``).
+    nhswim.PeriodicOrbit : An orbit's steady state.
+    nhswim.HarmonicBalanceResult : A harmonic-balance steady state.
+
+    Examples
+    --------
+    The steady state of the Table 1 swimmer's periodic orbit: over a
+    periodic stroke the head's momentum returns to its start, so the mean
+    thrust balances the mean drag; the amplitude and phase are those of
+    ``theta_c cos(omega t) + theta_s sin(omega t)``.
+
+    >>> import math
+    >>> from nhswim import Params, SlotCarModel, periodic_orbit
+    >>> orbit = periodic_orbit(
+    ...     SlotCarModel(Params.table1()), elements=10, degree=4, solver="newton"
+    ... )
+    >>> ss = orbit.steady_state
+    >>> print(f"{ss.U_s:.6f} m/s, thrust {ss.mean_thrust:.6f} N, drag {ss.mean_drag:.6f} N")
+    0.568000 m/s, thrust 0.428092 N, drag 0.428092 N
+    >>> ss.theta_first_harmonic_amplitude == math.hypot(ss.theta_c, ss.theta_s)
+    True
+    >>> ss.theta_phase == math.atan2(ss.theta_c, ss.theta_s)
+    True
+    >>> ss.theta_amplitude == ss.theta_first_harmonic_amplitude  # the older name
+    True
+    >>> ss.theta_first_harmonic_amplitude < ss.theta_peak_amplitude  # higher harmonics add
+    True
     """
 
     U_s: float

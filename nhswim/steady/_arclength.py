@@ -38,6 +38,24 @@ class ContinuationError(NhswimError):
         :class:`pandas.DataFrame`, depending on the caller).
     where : float
         Parameter value at the last converged point.
+
+    See Also
+    --------
+    nhswim.continuation : Raises it when a point cannot be solved.
+    nhswim.steady.ArclengthSolver : The branch-following engine.
+
+    Examples
+    --------
+    A caller keeps what was computed before the stop (here a stand-in for
+    the rows :func:`~nhswim.continuation` attaches):
+
+    >>> import nhswim
+    >>> from nhswim import ContinuationError
+    >>> try:
+    ...     raise ContinuationError("stopped at omega = 9.5", branch=[6.0, 7.0, 8.0], where=8.0)
+    ... except ContinuationError as err:
+    ...     print(err.where, len(err.branch), isinstance(err, nhswim.NhswimError))
+    8.0 3 True
     """
 
     def __init__(self, message: str, branch, where: float):
@@ -48,7 +66,54 @@ class ContinuationError(NhswimError):
 
 @dataclass
 class BranchPoint:
-    """One converged point of a branch."""
+    """One converged point of a branch.
+
+    Parameters
+    ----------
+    w : numpy.ndarray
+        The state part of the solution.
+    mu : float
+        The parameter.
+    s : float
+        Weighted arclength from the first point of the branch (the sum of
+        the weighted distances between consecutive points).
+    iterations : int
+        Newton iterations of its correction (0 for the two given points).
+    tangent_mu : float
+        Parameter component of the unit secant tangent at the point (NaN
+        until set); its sign change marks a fold.
+    events : list of str
+        ``"fold"`` when the tangent's parameter component changed sign
+        between the previous point and this one.
+
+    See Also
+    --------
+    nhswim.steady.ArclengthSolver : Its ``follow`` returns them.
+
+    Examples
+    --------
+    Along the parabola ``mu = w**2`` (a fold at ``mu = 0``), from
+    ``w = -1`` to beyond ``w = 1``: with one state entry the weighted
+    arclength is the length of the polygon through the points, close to the
+    curve's own arclength ``[w sqrt(1 + 4 w^2) / 2 + asinh(2 w) / 4]``.
+
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> from nhswim.steady import ArclengthSolver
+    >>> w, mu, p = ca.SX.sym("w"), ca.SX.sym("mu"), ca.SX.sym("p", 0, 1)
+    >>> solver = ArclengthSolver(ca.Function("G", [w, mu, p], [w**2 - mu]))
+    >>> pts, _ = solver.follow(
+    ...     (np.array([-1.0]), 1.0), (np.array([-0.95]), 0.9025), lambda m: m > 1.0,
+    ...     step=0.1, min_step=1e-4, max_step=0.3,
+    ... )
+    >>> def arc(x):
+    ...     return x * np.sqrt(1 + 4 * x**2) / 2 + np.arcsinh(2 * x) / 4
+    >>> last = pts[-1]
+    >>> print(f"{last.s:.2f} {arc(last.w[0]) - arc(-1.0):.2f}")
+    2.98 2.98
+    >>> [pt.events for pt in pts].count(["fold"]), pts[1].tangent_mu < 0 < last.tangent_mu
+    (1, True)
+    """
 
     w: np.ndarray
     mu: float
@@ -70,6 +135,37 @@ class ArclengthSolver:
         Absolute tolerance on the residual's max norm.
     max_iter : int
         Newton iterations per correction.
+
+    See Also
+    --------
+    nhswim.continuation : Uses it for orbits (``arclength=True``).
+    nhswim.steady.BranchPoint : The points it returns.
+    nhswim.ContinuationError : What the orbit continuation raises on a stop.
+
+    Examples
+    --------
+    The branch of ``w**2 - mu = 0`` from ``(w, mu) = (-1, 1)`` turns at the
+    fold ``mu = 0`` (where fixing ``mu`` and solving for ``w`` fails) and
+    comes back to ``mu > 1`` on the ``w > 0`` half; every point solves the
+    equation to round-off and the fold is reported.
+
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> from nhswim.steady import ArclengthSolver
+    >>> w, mu, p = ca.SX.sym("w"), ca.SX.sym("mu"), ca.SX.sym("p", 0, 1)
+    >>> solver = ArclengthSolver(ca.Function("G", [w, mu, p], [w**2 - mu]))
+    >>> pts, reason = solver.follow(
+    ...     (np.array([-1.0]), 1.0), (np.array([-0.95]), 0.9025), lambda m: m > 1.0,
+    ...     step=0.1, min_step=1e-4, max_step=0.3,
+    ... )
+    >>> reason
+    'reached the end of the parameter range'
+    >>> print(f"{min(pt.mu for pt in pts):.3f} {pts[-1].w[0]:.4f} {np.sqrt(pts[-1].mu):.4f}")
+    0.001 1.0098 1.0098
+    >>> bool(max(abs(pt.w[0] ** 2 - pt.mu) for pt in pts) < 1e-12)
+    True
+    >>> [i for i, pt in enumerate(pts) if "fold" in pt.events]
+    [16]
     """
 
     def __init__(self, residual: ca.Function, *, tol: float = 1e-10, max_iter: int = 12):

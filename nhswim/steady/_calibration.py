@@ -42,6 +42,24 @@ class DragCalibration:
         ``|U_s - target| / target`` at the calibrated drag.
     evaluations : int
         Periodic-orbit solves used.
+
+    See Also
+    --------
+    nhswim.calibrate_drag : The search that returns it.
+    nhswim.PeriodicOrbit : The record of ``orbit``.
+
+    Examples
+    --------
+    The calibrated parameters carry the drag found, and a fresh orbit with
+    them swims at the target speed.
+
+    >>> from nhswim import Params, SlotCarModel, calibrate_drag, periodic_orbit
+    >>> cal = calibrate_drag(Params.table1(), 0.5, elements=10)
+    >>> cal.params.drag == cal.drag, cal.relative_error < 1e-8
+    (True, True)
+    >>> check = periodic_orbit(SlotCarModel(cal.params), elements=10, degree=4, solver="newton")
+    >>> print(f"{check.U_s:.9f}")  # m/s
+    0.500000000
     """
 
     drag: float
@@ -88,6 +106,23 @@ def calibrate_drag(
     ValueError
         When no drag in ``drag_range`` reaches the target; the message gives
         the speeds reachable in the range.
+
+    See Also
+    --------
+    nhswim.periodic_orbit : The solve at each drag.
+    nhswim.continuation : Orbits along the drag (``parameter="drag"``).
+    nhswim.DragCalibration : What it returns.
+
+    Examples
+    --------
+    The Table 1 swimmer (drag coefficient 1) swims at 0.568 m/s; swimming
+    at 0.5 m/s takes more drag. The orbit at the calibrated drag has the
+    target speed to nine digits.
+
+    >>> from nhswim import Params, calibrate_drag
+    >>> cal = calibrate_drag(Params.table1(), 0.5, elements=10)
+    >>> print(f"{cal.drag:.6f} {cal.orbit.U_s:.9f}")  # N (m/s)^-1.5, m/s
+    1.219477 0.500000000
     """
     if not (isinstance(params, Params)):
         raise TypeError(f"params must be a nhswim.Params, got {type(params).__name__}")

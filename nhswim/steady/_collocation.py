@@ -51,6 +51,34 @@ class CollocationScheme:
         Basis values at 1 (end of the element).
     B : numpy.ndarray
         Quadrature weights ``int_0^1 L_r``.
+
+    See Also
+    --------
+    nhswim.periodic_orbit : Its ``degree`` and ``scheme`` choose the scheme.
+    nhswim.steady.ChainOrbitProblem : The chain swimmer's collocation system.
+
+    Examples
+    --------
+    Two Gauss--Legendre points on ``[0, 1]`` are ``1/2 -+ sqrt(3)/6``;
+    two Gauss--Radau points are ``1/3`` and ``1``. With three Legendre
+    points the quadrature weights are Gauss's ``5/18, 8/18, 5/18`` (the
+    start node gets none), and every column of ``C`` differentiates a
+    constant to zero.
+
+    >>> import numpy as np
+    >>> from nhswim.steady import CollocationScheme
+    >>> np.round(CollocationScheme(2, "legendre").tau, 6)
+    array([0.      , 0.211325, 0.788675])
+    >>> np.round([0.5 - np.sqrt(3) / 6, 0.5 + np.sqrt(3) / 6], 6)
+    array([0.211325, 0.788675])
+    >>> radau = CollocationScheme(2, "radau")
+    >>> np.round(radau.tau, 6), radau.order
+    (array([0.      , 0.333333, 1.      ]), 3)
+    >>> gauss = CollocationScheme(3)
+    >>> np.round(gauss.B * 18, 6), gauss.order
+    (array([0., 5., 8., 5.]), 6)
+    >>> bool(np.allclose(gauss.C.sum(axis=0), 0.0, atol=1e-14))
+    True
     """
 
     degree: int = 4

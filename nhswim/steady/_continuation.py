@@ -153,6 +153,37 @@ def continuation(
     ContinuationError
         When a point cannot be solved; its ``branch`` attribute holds the
         rows computed so far and the message says where and why.
+
+    See Also
+    --------
+    nhswim.periodic_orbit : One orbit (the solve at each point).
+    nhswim.sweep : Branches on an ``a x omega`` grid.
+    nhswim.simulate : A run from rest at one parameter value.
+    nhswim.harmonic_balance : The stroke as a Fourier series.
+    nhswim.steady.ArclengthSolver : The pseudo-arclength corrector.
+    nhswim.ContinuationError : What a failed point raises.
+
+    Examples
+    --------
+    A frequency branch on a grid (each point warm-started from the previous
+    ones): the swimmer speeds up with the stroke frequency, every orbit is
+    stable, and the last point agrees with a cold solve at its frequency.
+
+    >>> import numpy as np
+    >>> from nhswim import Params, SlotCarModel, continuation, periodic_orbit
+    >>> model = SlotCarModel(Params.table1())
+    >>> branch = continuation(model, "omega", [6.0, 6.5, 7.0], elements=10)
+    >>> np.round(branch[["omega", "U_s"]].to_numpy(), 6)  # rad/s, m/s
+    array([[6.      , 0.534454],
+           [6.5     , 0.594007],
+           [7.      , 0.655015]])
+    >>> bool(branch["stable"].all())
+    True
+    >>> cold = periodic_orbit(
+    ...     SlotCarModel(Params.table1(omega=7.0)), elements=10, degree=4, solver="newton"
+    ... )
+    >>> print(f"{branch['U_s'].iloc[-1]:.9f} {cold.U_s:.9f}")
+    0.655014921 0.655014921
     """
     if parameter not in CONTINUATION_PARAMETERS:
         raise ValueError(

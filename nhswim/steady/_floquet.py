@@ -27,7 +27,10 @@ def floquet_multipliers(model: SlotCarModel, x0, *, rtol: float = 1e-10, atol: f
     model : SlotCarModel
         The model (its parameters are used).
     x0 : array_like
-        ``(v, theta)`` at ``t = 0`` on the orbit.
+        ``(v, theta)`` at ``t = 0`` on the orbit (m/s, rad).
+    rtol, atol : float
+        IDAS tolerances of the one-stroke integration (relative; absolute,
+        in m/s and rad).
 
     Returns
     -------
@@ -35,6 +38,40 @@ def floquet_multipliers(model: SlotCarModel, x0, *, rtol: float = 1e-10, atol: f
         Eigenvalues of the monodromy matrix.
     end_state : numpy.ndarray
         ``(v, theta)`` after one stroke.
+
+    See Also
+    --------
+    nhswim.periodic_orbit : Gives the orbit's start and the multipliers from
+        its collocation equations.
+    nhswim.PeriodicOrbit : Its ``floquet_multipliers`` and ``stable``.
+
+    Examples
+    --------
+    From the start of the collocation orbit, one stroke returns to it; the
+    IDAS multipliers agree with the collocation ones, and their product is
+    ``exp`` of the stroke integral of the divergence of the vector field
+    (Liouville's formula), computed here independently from the equations.
+
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> from nhswim import Params, SlotCarModel, periodic_orbit
+    >>> from nhswim.steady import floquet_multipliers
+    >>> model = SlotCarModel(Params.table1())
+    >>> orbit = periodic_orbit(model, elements=10, degree=4, solver="newton")
+    >>> mult, end = floquet_multipliers(model, orbit.initial_state)
+    >>> bool(np.max(np.abs(end - orbit.initial_state)) < 1e-8)
+    True
+    >>> np.round(np.sort(np.abs(mult)), 6), np.round(np.sort(np.abs(orbit.floquet_multipliers)), 6)
+    (array([0.326198, 0.792308]), array([0.326198, 0.792308]))
+    >>> sym, ex = model.symbols, model.expressions
+    >>> x = ca.vertcat(sym["v"], sym["theta"])
+    >>> rhs = ca.vertcat(ex["vdot"], ex["thetadot"])
+    >>> div = ca.Function("div", [x, sym["t"]], [ca.trace(ca.jacobian(rhs, x))])
+    >>> t = np.linspace(0.0, orbit.period, 64, endpoint=False)
+    >>> wave = orbit.evaluate(t)
+    >>> mean_div = np.mean([float(div([v, th], ti)) for v, th, ti in zip(wave.v, wave.theta, t)])
+    >>> print(f"{np.exp(mean_div * orbit.period):.6f} {abs(np.prod(mult)):.6f}")
+    0.258449 0.258449
     """
     key = ("monodromy", rtol, atol)
     F = model._integrators.get(key)

@@ -109,6 +109,32 @@ class HarmonicBalanceResult(SteadyStateAttributes):
         ``"full"`` or ``"cubic"``.
     solve_time : float
         Wall time of the solve, s (without building).
+
+    See Also
+    --------
+    nhswim.harmonic_balance : The solve that returns it.
+    nhswim.PeriodicOrbit : The collocation orbit, its reference.
+    nhswim.SteadyState : The record of ``steady_state``.
+
+    Examples
+    --------
+    The paper's ansatz (one harmonic, constant speed): the table holds the
+    mean speed and the head angle's first harmonic, the waveform at
+    ``t = 0`` is ``theta_mean + theta_c``, and the speed is 0.2 % below the
+    collocation orbit's, which resolves the speed's second harmonic.
+
+    >>> from nhswim import Params, SlotCarModel, harmonic_balance, periodic_orbit
+    >>> model = SlotCarModel(Params.table1())
+    >>> hb = harmonic_balance(model, 1)
+    >>> table = hb.coefficients
+    >>> print(f"{table.v_cos[0]:.6f} {table.theta_cos[1]:.6f} {table.theta_sin[1]:.6f}")
+    0.566774 0.023447 -0.071058
+    >>> v0, theta0 = hb.waveform(0.0)
+    >>> bool(abs(theta0 - (hb.theta_mean + hb.theta_c)) < 1e-15), hb.as_vector().size
+    (True, 6)
+    >>> orbit = periodic_orbit(model, elements=10, degree=4, solver="newton")
+    >>> print(f"{100 * (hb.U_s / orbit.U_s - 1):.2f} %")
+    -0.22 %
     """
 
     coefficients: pd.DataFrame
@@ -386,8 +412,8 @@ def harmonic_balance(
         unknown, balanced by the mean of the angle equation (it comes out
         zero for the symmetric stroke).
     samples : int, optional
-        Collocation times per stroke ``N >= 2H + 1``; default
-        :func:`default_samples` (alias-free for the cubic model).
+        Collocation times per stroke ``N >= 2H + 1``; by default enough to
+        be alias-free for the cubic model.
     initial : HarmonicBalanceResult, SteadyState, SimulationResult, mapping or array, optional
         Warm start: another result (of any ``H``; its coefficients are
         truncated or padded), a steady state or mapping with ``U_s``,
@@ -428,6 +454,31 @@ def harmonic_balance(
     ConvergenceError
         When the solver fails or the projected residual stays above
         ``tol``; carries the status, the iterations and the largest residual.
+
+    See Also
+    --------
+    nhswim.periodic_orbit : The same stroke by collocation (the reference).
+    nhswim.simulate : The stroke as the end of a run from rest.
+    nhswim.continuation : Collocation orbits along a parameter.
+    nhswim.HarmonicBalanceResult : What it returns.
+
+    Examples
+    --------
+    With two harmonics and a free speed the balance resolves the speed's
+    second harmonic: its mean speed agrees with the collocation orbit to
+    2e-7 m/s and its head-angle amplitude to seven digits, where the
+    paper's one-harmonic ansatz is 0.2 % off (see :class:`~nhswim.HarmonicBalanceResult`).
+
+    >>> from nhswim import Params, SlotCarModel, harmonic_balance, periodic_orbit
+    >>> model = SlotCarModel(Params.table1())
+    >>> hb = harmonic_balance(model, 2, hold_speed=False, solver="newton")
+    >>> orbit = periodic_orbit(model, elements=10, degree=4, solver="newton")
+    >>> print(f"{hb.U_s:.7f} {orbit.U_s:.7f}")  # m/s
+    0.5679998 0.5679997
+    >>> print(f"{hb.theta_amplitude:.7f} {orbit.theta_amplitude:.7f}")  # rad
+    0.0747004 0.0747004
+    >>> hb.max_residual < 1e-12
+    True
     """
     if not isinstance(model, SlotCarModel):
         raise TypeError(f"model must be a SlotCarModel, got {type(model).__name__}")

@@ -61,6 +61,34 @@ class OptimalGait:
     iterations : int
     solve_time : float
         Wall time of the NLP solve, s.
+
+    See Also
+    --------
+    nhswim.steady.optimal_gait : The NLP that returns it.
+    nhswim.steady.ChainOrbit : The record of ``orbit`` and ``start``.
+
+    Examples
+    --------
+    The least cost of transport of the slot car at 0.5 m/s, varying only
+    the stroke amplitude: one amplitude gives that speed, so the optimum is
+    the stroke of that speed (an amplitude below Table 1's 0.2 rad, which
+    swims at 0.568 m/s), and its actuation power is dissipated by the drag
+    (to the quadrature's accuracy on this coarse mesh).
+
+    >>> from nhswim import Params
+    >>> from nhswim.model import ChainModel, slot_car_spec
+    >>> from nhswim.steady import optimal_gait
+    >>> model = ChainModel(slot_car_spec(Params.table1()))
+    >>> best = optimal_gait(
+    ...     model, vary=("a1",), objective="cot", speed=0.5, elements=8, degree=3
+    ... )
+    >>> best.objective, best.status
+    ('cot', 'Solve_Succeeded')
+    >>> eff = best.orbit.efficiency
+    >>> print(f"{eff.mean_speed:.6f} m/s at a1 = {best.gait['a1']:.4f} rad")
+    0.500000 m/s at a1 = 0.1812 rad
+    >>> print(f"{eff.mean_input_power:.5f} {-eff.mean_drag_power:.5f}")  # W
+    0.17680 0.17680
     """
 
     orbit: ChainOrbit
@@ -121,7 +149,7 @@ def optimal_gait(
     model : ChainModel
     vary : sequence of str
         Gait parameters to optimise, by the names of
-        :attr:`ChainModel.gait_names` (e.g. ``("phase2",)``); the others keep
+        ``model.gait_names`` (e.g. ``("phase2",)``); the others keep
         the model's values.
     bounds : mapping, optional
         ``name -> (low, high)``. Defaults: phases ``(-pi, pi)``, amplitudes
@@ -149,6 +177,31 @@ def optimal_gait(
         On an unknown gait name, bad bounds or a missing speed.
     ConvergenceError
         When IPOPT does not converge.
+
+    See Also
+    --------
+    nhswim.steady.chain_orbit : The steady stroke at a given gait.
+    nhswim.steady.OptimalGait : What it returns.
+    nhswim.integrate.simulate_chain : A run from rest at a gait.
+
+    Examples
+    --------
+    The fastest stroke amplitude of the slot car within ``0.1 <= a1 <= 0.3``
+    rad is the largest (the speed grows with the amplitude), and its speed
+    is that of the slot car's own orbit at ``a = 0.3`` on the same mesh.
+
+    >>> from nhswim import Params, SlotCarModel, periodic_orbit
+    >>> from nhswim.model import ChainModel, slot_car_spec
+    >>> from nhswim.steady import optimal_gait
+    >>> model = ChainModel(slot_car_spec(Params.table1()))
+    >>> best = optimal_gait(model, vary=("a1",), bounds={"a1": (0.1, 0.3)}, elements=8, degree=3)
+    >>> print(f"{best.gait['a1']:.6f} {best.speed_gain:.4f}")  # rad, speed ratio
+    0.300000 1.6668
+    >>> slot = periodic_orbit(
+    ...     SlotCarModel(Params.table1(a=0.3)), elements=8, degree=3, solver="newton"
+    ... )
+    >>> print(f"{best.orbit.mean_speed:.6f} {slot.U_s:.6f}")  # m/s
+    0.946722 0.946722
     """
     names = model.gait_names
     vary = tuple(vary)

@@ -113,6 +113,32 @@ class PeriodicOrbit(SteadyStateAttributes):
         Solver iterations.
     solve_time : float
         Wall time of the solve, s.
+
+    See Also
+    --------
+    nhswim.periodic_orbit : The solve that returns it.
+    nhswim.SteadyState : The record of ``steady_state``.
+    nhswim.HarmonicBalanceResult : The same stroke as a Fourier series.
+
+    Examples
+    --------
+    The orbit's dense output closes on itself after one stroke, the
+    ``k = 0`` row of the Fourier table is the mean speed, and both Floquet
+    multipliers lie inside the unit circle (the orbit attracts).
+
+    >>> import numpy as np
+    >>> from nhswim import Params, SlotCarModel, periodic_orbit
+    >>> orbit = periodic_orbit(
+    ...     SlotCarModel(Params.table1()), elements=10, degree=4, solver="newton"
+    ... )
+    >>> ends = orbit.evaluate([0.0, orbit.period])  # v (m/s), theta (rad)
+    >>> np.round(ends[["v", "theta"]].to_numpy(), 6)
+    array([[0.568956, 0.023451],
+           [0.568956, 0.023451]])
+    >>> print(f"{orbit.fourier['v_cos'][0]:.9f} {orbit.U_s:.9f}")  # m/s
+    0.567999669 0.567999669
+    >>> orbit.stable, np.round(np.sort(np.abs(orbit.floquet_multipliers)), 6)
+    (True, array([0.326198, 0.792308]))
     """
 
     params: Params
@@ -308,6 +334,31 @@ def periodic_orbit(
     ConvergenceError
         When the solver does not converge (with its status, iterations and
         the largest residual). No unconverged orbit is returned.
+
+    See Also
+    --------
+    nhswim.simulate : The same stroke as the end of a run from rest.
+    nhswim.harmonic_balance : The stroke as a truncated Fourier series.
+    nhswim.continuation : Orbits along ``a``, ``omega`` or the drag.
+    nhswim.sweep : Orbits on an ``a x omega`` grid.
+    nhswim.steady.floquet_multipliers : The multipliers from IDAS instead.
+    nhswim.steady.CollocationScheme : The collocation nodes.
+    nhswim.steady.chain_orbit : The steady stroke of a chain swimmer.
+
+    Examples
+    --------
+    Ten elements of degree 4 already give the mean speed to ten digits (the
+    40-element default agrees), and the orbit's start, integrated over one
+    stroke by IDAS, comes back to itself.
+
+    >>> from nhswim import Params, SlotCarModel, periodic_orbit
+    >>> model = SlotCarModel(Params.table1())
+    >>> coarse = periodic_orbit(model, elements=10, degree=4, solver="newton", verify=True)
+    >>> fine = periodic_orbit(model, solver="newton", initial=coarse)
+    >>> print(f"{coarse.U_s:.10f} {fine.U_s:.10f}")  # m/s
+    0.5679996693 0.5679996693
+    >>> coarse.periodicity_error < 1e-8  # max |X(T) - X(0)|, m/s and rad
+    True
     """
     if not isinstance(model, SlotCarModel):
         raise TypeError(f"model must be a SlotCarModel, got {type(model).__name__}")

@@ -64,6 +64,43 @@ class ChainOrbitProblem:
     The unknowns are the reduced states at the element starts (``n x K``),
     at the collocation points (``n x K d``) and, for a free head, the
     heading change per stroke ``Delta``; the gait vector is a parameter.
+
+    Parameters
+    ----------
+    model : ChainModel
+        The swimmer.
+    elements : int
+        Finite elements ``K`` per stroke.
+    scheme : CollocationScheme
+        The collocation nodes (``d = scheme.degree`` per element).
+
+    See Also
+    --------
+    nhswim.steady.chain_orbit : Builds (and caches) it and solves it.
+    nhswim.steady.ChainOrbit : A solution (its ``problem``).
+    nhswim.steady.CollocationScheme : The nodes and matrices it uses.
+
+    Examples
+    --------
+    The slot car as a chain: its reduced state is the heading and the
+    speed (the position drops out), so 8 elements of degree 3 have
+    ``2 x 8 x (1 + 3) = 64`` unknowns; the first collocation time is the
+    first Gauss--Legendre node over ``K``. A solved orbit's unknowns make
+    the residual vanish.
+
+    >>> import numpy as np
+    >>> from nhswim import Params
+    >>> from nhswim.model import ChainModel, slot_car_spec
+    >>> from nhswim.steady import ChainOrbitProblem, CollocationScheme, chain_orbit
+    >>> model = ChainModel(slot_car_spec(Params.table1()))
+    >>> prob = ChainOrbitProblem(model, 8, CollocationScheme(3))
+    >>> prob.names, prob.n, prob.free
+    (('theta', 'x_dot'), 64, False)
+    >>> print(f"{prob.nodes()[0, 0] * 8:.6f} {0.5 - np.sqrt(15) / 10:.6f}")
+    0.112702 0.112702
+    >>> orbit = chain_orbit(model, elements=8, degree=3, warm_periods=5)
+    >>> bool(np.max(np.abs(np.asarray(prob.residual(orbit.w, model.gait)))) < 1e-10)
+    True
     """
 
     def __init__(self, model: ChainModel, elements: int, scheme: CollocationScheme):
@@ -237,6 +274,33 @@ class ChainOrbit:
     iterations : int
     solve_time : float
         Wall time of the solver call, s.
+
+    See Also
+    --------
+    nhswim.steady.chain_orbit : The solve that returns it.
+    nhswim.steady.ChainOrbitProblem : Its collocation system (``problem``).
+    nhswim.integrate.ChainSimulationResult : The same stroke at the end of a run.
+    nhswim.PeriodicOrbit : The slot car's counterpart.
+
+    Examples
+    --------
+    The steady stroke of the slot car as a chain: a slot head does not
+    turn, the actuation's mean power is dissipated by the drag, and the
+    period is ``2 pi / omega``.
+
+    >>> from nhswim import Params
+    >>> from nhswim.model import ChainModel, slot_car_spec
+    >>> from nhswim.steady import chain_orbit
+    >>> orbit = chain_orbit(
+    ...     ChainModel(slot_car_spec(Params.table1())), elements=8, degree=3, warm_periods=5
+    ... )
+    >>> orbit.heading_change, orbit.period  # rad, s
+    (0.0, 1.0)
+    >>> eff = orbit.efficiency
+    >>> print(f"{eff.mean_input_power:.6f} {-eff.mean_drag_power:.6f}")  # W
+    0.243191 0.243191
+    >>> orbit.stable, orbit.summary()["U_s"] == orbit.mean_speed
+    (True, True)
     """
 
     problem: ChainOrbitProblem = field(repr=False)
@@ -318,7 +382,7 @@ def chain_orbit(
     ----------
     model : ChainModel
     gait : array_like, optional
-        Gait vector (:attr:`ChainModel.gait` by default).
+        Gait vector (``model.gait`` by default).
     elements, degree, scheme
         The collocation mesh, as for :func:`~nhswim.periodic_orbit`.
     initial : ChainOrbit or array, optional
@@ -330,6 +394,9 @@ def chain_orbit(
         falls back on IPOPT when it fails).
     solver_options : dict, optional
         Options of the solver.
+    warm_periods : int
+        Strokes of the warm-start run from rest (when ``initial`` is not
+        given).
 
     Returns
     -------
@@ -339,6 +406,32 @@ def chain_orbit(
     ------
     ConvergenceError
         When the solver does not converge.
+
+    See Also
+    --------
+    nhswim.integrate.simulate_chain : The stroke as the end of a run from rest.
+    nhswim.steady.optimal_gait : The gait that is fastest or cheapest.
+    nhswim.steady.ChainOrbit : What it returns.
+    nhswim.periodic_orbit : The slot car's orbit.
+
+    Examples
+    --------
+    The paper's slot car as a chain swimmer has the slot car's orbit: on the
+    same mesh the mean speed and the Floquet multipliers of
+    :func:`~nhswim.periodic_orbit` agree to twelve and six digits.
+
+    >>> import numpy as np
+    >>> from nhswim import Params, SlotCarModel, periodic_orbit
+    >>> from nhswim.model import ChainModel, slot_car_spec
+    >>> from nhswim.steady import chain_orbit
+    >>> chain = chain_orbit(
+    ...     ChainModel(slot_car_spec(Params.table1())), elements=10, degree=4, warm_periods=5
+    ... )
+    >>> slot = periodic_orbit(SlotCarModel(Params.table1()), elements=10, degree=4, solver="newton")
+    >>> print(f"{chain.mean_speed:.12f} {slot.U_s:.12f}")  # m/s
+    0.567999669250 0.567999669250
+    >>> np.round(np.sort(np.abs(chain.floquet_multipliers)), 6)
+    array([0.326198, 0.792308])
     """
     if not isinstance(model, ChainModel):
         raise TypeError(f"model must be a ChainModel, got {type(model).__name__}")

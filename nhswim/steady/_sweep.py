@@ -80,6 +80,31 @@ def sweep(
     pandas.DataFrame
         The rows of every branch (columns as :func:`~nhswim.continuation`, ``a``
         first).
+
+    See Also
+    --------
+    nhswim.continuation : One branch (what each amplitude runs).
+    nhswim.periodic_orbit : One orbit.
+    nhswim.simulate : A run from rest at one grid point.
+
+    Examples
+    --------
+    A 2 x 2 map: the speed rises with amplitude and frequency, and the
+    ``a = 0.2`` rows are the points of the frequency branch of
+    :func:`~nhswim.continuation` at that amplitude.
+
+    >>> import numpy as np
+    >>> from nhswim import Params, SlotCarModel, continuation, sweep
+    >>> model = SlotCarModel(Params.table1())
+    >>> grid = sweep(model, a=[0.2, 0.3], omega=[6.0, 7.0], elements=10)
+    >>> np.round(grid[["a", "omega", "U_s"]].to_numpy(), 6)  # rad, rad/s, m/s
+    array([[0.2     , 6.      , 0.534454],
+           [0.2     , 7.      , 0.655015],
+           [0.3     , 6.      , 0.891618],
+           [0.3     , 7.      , 1.089353]])
+    >>> branch = continuation(model, "omega", [6.0, 7.0], elements=10)
+    >>> bool(np.allclose(grid["U_s"][:2], branch["U_s"], rtol=1e-10))
+    True
     """
     a = [float(x) for x in a]
     omega = [float(x) for x in omega]
