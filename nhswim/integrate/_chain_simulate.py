@@ -198,6 +198,7 @@ def simulate_chain(
     Parameters
     ----------
     model : ChainModel
+        The chain swimmer (its spec's gait drives the joints).
     periods : int
         Strokes to integrate (>= 1).
     initial : mapping, optional
@@ -205,8 +206,10 @@ def simulate_chain(
         the others are zero.
     samples_per_period : int
         Regular output samples per stroke (>= 8).
-    options, rtol, atol
-        IDAS tolerances, as for :func:`nhswim.simulate`.
+    options : IDASOptions, optional
+        IDAS tolerances and limits, as for :func:`nhswim.simulate`.
+    rtol, atol : float, optional
+        Shortcuts for the tolerances of ``options``.
     steady_tol : float
         Stroke-to-stroke change below which the run is steady (0 < tol < 1).
     energy : bool
@@ -229,6 +232,7 @@ def simulate_chain(
     --------
     nhswim.simulate : The slot car's run (it hands a ``ChainModel`` over to this).
     nhswim.steady.chain_orbit : The steady stroke directly, by collocation.
+    nhswim.steady.optimal_gait : The gait that is fastest or cheapest.
     nhswim.integrate.ChainSimulationResult : What it returns.
 
     Examples

@@ -87,7 +87,7 @@ class SimulationResult(SteadyStateAttributes):
     Examples
     --------
     Ten strokes from rest, with the energy columns: the head is still
-    speeding up, so the steady values are NaN and :meth:`last_stroke` gives
+    speeding up, so the steady values are NaN and ``last_stroke()`` gives
     the unconverged ones; the work of the imposed tail motion and of the
     drag equals the change of kinetic energy (to the integrator's tolerance).
 
@@ -302,6 +302,7 @@ def simulate(
     nhswim.periodic_orbit : The steady stroke directly, by collocation.
     nhswim.harmonic_balance : The steady stroke as a Fourier series.
     nhswim.continuation : Steady strokes along a parameter.
+    nhswim.sweep : Steady strokes on an ``a x omega`` grid.
     nhswim.integrate.simulate_chain : The same for a chain swimmer.
     nhswim.IDASOptions : The integrator's tolerances.
 

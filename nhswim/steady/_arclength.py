@@ -31,6 +31,15 @@ __all__ = ["ArclengthSolver", "BranchPoint", "ContinuationError"]
 class ContinuationError(NhswimError):
     """A branch could not be continued.
 
+    Parameters
+    ----------
+    message : str
+        Where and why the branch stopped.
+    branch : object
+        What was computed before the stop.
+    where : float
+        Parameter value at the last converged point.
+
     Attributes
     ----------
     branch : object

@@ -128,8 +128,10 @@ def continuation(
         defaults are 1/50, 1/5000 and 1/10 of ``|stop - start|``.
     max_points : int
         Most points of a branch.
-    elements, degree, scheme :
+    elements, degree : int
         Collocation mesh (see :func:`nhswim.periodic_orbit`).
+    scheme : {"legendre", "radau"}
+        Collocation nodes.
     solver : {"newton", "ipopt"}
         Corrector of the grid mode: Newton's method condensed over the elements (default,
         the fastest on these square systems) or IPOPT.

@@ -147,6 +147,7 @@ def optimal_gait(
     Parameters
     ----------
     model : ChainModel
+        The chain swimmer (its gait is the start).
     vary : sequence of str
         Gait parameters to optimise, by the names of
         ``model.gait_names`` (e.g. ``("phase2",)``); the others keep
@@ -160,7 +161,7 @@ def optimal_gait(
         mean speed ``speed``.
     speed : float, optional
         The prescribed mean speed (m/s) of ``objective="cot"``.
-    elements, degree
+    elements, degree : int
         The collocation mesh.
     start : ChainOrbit, optional
         The steady stroke of the starting gait (computed when omitted).

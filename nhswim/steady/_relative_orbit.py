@@ -381,10 +381,14 @@ def chain_orbit(
     Parameters
     ----------
     model : ChainModel
+        The chain swimmer.
     gait : array_like, optional
         Gait vector (``model.gait`` by default).
-    elements, degree, scheme
-        The collocation mesh, as for :func:`~nhswim.periodic_orbit`.
+    elements, degree : int
+        The collocation mesh, as for :func:`~nhswim.periodic_orbit`
+        (``elements >= 4``).
+    scheme : {"legendre", "radau"}
+        Collocation nodes.
     initial : ChainOrbit or array, optional
         Warm start (an orbit on the same mesh, or an unknown vector); by
         default a :func:`~nhswim.integrate.simulate_chain` run from rest of
@@ -412,6 +416,7 @@ def chain_orbit(
     nhswim.integrate.simulate_chain : The stroke as the end of a run from rest.
     nhswim.steady.optimal_gait : The gait that is fastest or cheapest.
     nhswim.steady.ChainOrbit : What it returns.
+    nhswim.steady.ChainOrbitProblem : The collocation system it solves.
     nhswim.periodic_orbit : The slot car's orbit.
 
     Examples

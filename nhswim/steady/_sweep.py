@@ -74,6 +74,12 @@ def sweep(
         client executor, ...); serial in this process when omitted.
     progress : object, optional
         Anything with ``update(n)``; advanced by one per solved point.
+    elements, degree : int
+        Collocation mesh (see :func:`~nhswim.periodic_orbit`).
+    scheme : {"legendre", "radau"}
+        Collocation nodes.
+    solver : {"newton", "ipopt"}
+        Corrector along each branch (see :func:`~nhswim.continuation`).
 
     Returns
     -------
