@@ -74,7 +74,7 @@ class SteadyState:
     Examples
     --------
     The steady state of the Table 1 swimmer's periodic orbit: over a
-    periodic stroke the head's momentum returns to its start, so the mean
+    periodic stroke the swimmer's momentum returns to its start, so the mean
     thrust balances the mean drag; the amplitude and phase are those of
     ``theta_c cos(omega t) + theta_s sin(omega t)``.
 
