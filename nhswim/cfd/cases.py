@@ -216,6 +216,48 @@ def case_config(case: str, **overrides) -> dict:
         ``inflow_history``, ``resolution``, ``bodies`` (with ``coupling`` and
         ``ib_width``); for the body cases the options in the module
         docstring.  ``None`` values are ignored.
+
+    Returns
+    -------
+    dict
+        The case name under ``case`` and every option of the case, defaults
+        filled in (JSON-serialisable).  A Table 2 slot-car name is passed on
+        to :func:`nhswim.cfd.slotcar_config`.
+
+    Raises
+    ------
+    ValueError
+        If the case is unknown, an option is not valid for it or a value is
+        out of its range (the message names the field).
+
+    See Also
+    --------
+    nhswim.cfd.build_case : The solver and initial state of a configuration.
+    nhswim.cfd.run_case : Run a case into a run folder.
+    nhswim.cfd.slotcar_config : The configuration of a Table 2 slot-car case.
+
+    Examples
+    --------
+    ``re`` sets ``nu = 1 / Re`` (unit lid speed and cavity side):
+
+    >>> from nhswim.cfd import case_config
+    >>> cfg = case_config("cavity", re=400)
+    >>> cfg["case"], round(cfg["nu"], 6), cfg["n"], cfg["t_end"]
+    ('cavity', 0.0025, 64, 30.0)
+
+    A Table 2 alias is completed to its row's name, with the row's
+    viscosity:
+
+    >>> cfg = case_config("case4", resolution="C0", max_periods=2)
+    >>> cfg["case"], cfg["t_end"], round(cfg["nu"] * 1e5, 3)
+    ('case4_t10_a02_re3', 2.0, 2.566)
+
+    An option the case does not have is refused by name:
+
+    >>> case_config("cavity", inflow=1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: option 'inflow' is not valid for case 'cavity'; valid: [...]
     """
     from nhswim.cfd.slotcar_run import is_slotcar_case, slotcar_config
 
@@ -299,6 +341,32 @@ def build_case(cfg: dict) -> tuple[Solver | ImmersedCase, FlowState]:
         ``choose_dt`` and ``diagnostics``, stepping through
         :class:`~nhswim.cfd.coupling.ImmersedFlow`) for a case with bodies;
         and the initial :class:`~nhswim.cfd.solver.FlowState`.
+
+    See Also
+    --------
+    nhswim.cfd.case_config : Complete and validate a configuration.
+    nhswim.cfd.run_case : The same case run into a run folder.
+    nhswim.cfd.Solver : The stepper of a case without bodies.
+    nhswim.cfd.ImmersedCase : The stepper of a case with bodies.
+
+    Examples
+    --------
+    The Taylor-Green vortex on a periodic 16 x 16 grid decays as
+    ``u = sin x cos y exp(-2 nu t)``; after four steps to ``t = 0.5`` the
+    face velocities are within 0.2 % of the amplitude of that solution:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import build_case, case_config
+    >>> solver, state = build_case(case_config("taylor-green", n=16, nu=0.1))
+    >>> type(solver).__name__, state.u.shape, state.v.shape
+    ('Solver', (17, 16), (16, 17))
+    >>> state = solver.advance(state, 0.5)
+    >>> state.step, round(state.t, 6)
+    (4, 0.5)
+    >>> x, y = np.meshgrid(solver.grid.x.faces, solver.grid.y.centres, indexing="ij")
+    >>> exact = np.sin(x) * np.cos(y) * np.exp(-2 * 0.1 * state.t)
+    >>> bool(np.abs(state.u - exact).max() < 2e-3)
+    True
     """
     from nhswim.cfd.slotcar_run import build_slotcar, is_slotcar_case
 

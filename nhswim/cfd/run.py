@@ -173,7 +173,49 @@ def _load_verified(folder: Path) -> tuple[FlowState, dict, dict | None, dict]:
 
 # ---- snapshots and series ------------------------------------------------------
 def read_series(folder: str | os.PathLike) -> pd.DataFrame:
-    """The time series of a run folder as a DataFrame."""
+    """The time series of a run folder as a DataFrame.
+
+    Parameters
+    ----------
+    folder : path
+        The run folder (its ``series.csv`` is read).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per ``series_every`` steps (and one for the last step): the
+        solver's integral quantities ``t``, ``step``, ``dt``, ``inflow``,
+        ``kinetic_energy``, ``max_divergence``, ``net_flux``, ``courant``,
+        ``max_speed`` (:meth:`nhswim.cfd.Solver.diagnostics`), with the body
+        loads or, for a slot car, the fin and body quantities.
+
+    See Also
+    --------
+    nhswim.cfd.run_case : Write a run folder.
+    nhswim.cfd.run_status : The state of a run folder.
+    nhswim.cfd.period_table : Per-period means of a swimmer's series.
+
+    Examples
+    --------
+    The kinetic energy of the Taylor-Green vortex decays as
+    ``exp(-4 nu t)``; between the first and the last row of a run on a
+    16 x 16 grid the decay matches it to 0.3 %:
+
+    >>> import math, tempfile
+    >>> from pathlib import Path
+    >>> from nhswim.cfd import read_series, run_case
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     _ = run_case("taylor-green", Path(tmp) / "tg", n=16, nu=0.1, t_end=0.5,
+    ...                  series_every=1, progress=False)
+    ...     series = read_series(Path(tmp) / "tg")
+    >>> series["step"].tolist()
+    [1, 2, 3, 4]
+    >>> ke, t = series["kinetic_energy"], series["t"]
+    >>> decay = ke.iloc[-1] / ke.iloc[0]
+    >>> exact = math.exp(-4 * 0.1 * (t.iloc[-1] - t.iloc[0]))
+    >>> round(float(decay), 3), bool(abs(decay / exact - 1) < 3e-3)
+    (0.87, True)
+    """
     return pd.read_csv(Path(folder) / "series.csv")
 
 
@@ -349,6 +391,35 @@ def run_case(case: str, folder: str | os.PathLike, *, progress: bool = True,
     ------
     CFDBlowUp
         If the flow blows up; the last good checkpoint is kept.
+
+    See Also
+    --------
+    nhswim.cfd.resume : Continue a run from its newest checkpoint.
+    nhswim.cfd.run_status : The state of a run folder.
+    nhswim.cfd.read_series : The run's time series.
+    nhswim.cfd.case_config : The case options.
+    nhswim.cfd.run_table : Several slot-car cases, one folder each.
+
+    Examples
+    --------
+    Four steps of the Taylor-Green vortex on a 16 x 16 grid, the last one cut
+    to land on ``t_end``; the folder holds the configuration, the series,
+    the final snapshot and a checkpoint:
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from nhswim.cfd import run_case
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     folder = Path(tmp) / "tg"
+    ...     res = run_case("taylor-green", folder, n=16, nu=0.1, t_end=0.5, progress=False)
+    ...     files = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*")
+    ...                    if p.is_file())
+    >>> res["state"], res["step"], round(res["t"], 6)
+    ('finished', 4, 0.5)
+    >>> files
+    ['checkpoints/chk_00000004.npz', 'checkpoints/chk_00000004.npz.sha256',
+     'checkpoints/latest.json', 'config.json', 'series.csv',
+     'snapshots/snap_00000004.nc', 'status.json']
     """
     folder = Path(folder)
     cfg = _full_config(case, dict(options))
@@ -405,6 +476,32 @@ def resume(folder: str | os.PathLike, *, progress: bool = True, **changes) -> di
         If ``changes`` alter the physics or numerics of the run, if
         ``config.json`` was edited since the run wrote it (the differing fields
         are named), or if a live process still runs the folder.
+
+    See Also
+    --------
+    nhswim.cfd.run_case : Start a run.
+    nhswim.cfd.run_status : Which checkpoint a resume would start from.
+    nhswim.cfd.read_series : The run's time series.
+
+    Examples
+    --------
+    A run stopped after two of its four steps (``max_steps``) and resumed
+    ends at the same step and time, with one series row per step, as the
+    uninterrupted run:
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from nhswim.cfd import read_series, resume, run_case
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     folder = Path(tmp) / "tg"
+    ...     first = run_case("taylor-green", folder, n=16, nu=0.1, t_end=0.5,
+    ...                      series_every=1, max_steps=2, progress=False)
+    ...     second = resume(folder, progress=False)
+    ...     steps = read_series(folder)["step"].tolist()
+    >>> first["state"], first["step"], second["state"], second["step"], round(second["t"], 6)
+    ('stopped', 2, 'finished', 4, 0.5)
+    >>> steps
+    [1, 2, 3, 4]
     """
     folder = Path(folder)
     if not folder.is_dir():
@@ -457,6 +554,52 @@ def run_status(folder: str | os.PathLike) -> dict:
     fields in which ``config.json`` differs from the run's record of it
     (a resume refuses them); ``checkpoint_problem`` and ``status_problem``
     say what is wrong with ``latest.json`` or ``status.json``.
+
+    Parameters
+    ----------
+    folder : path
+        The run folder.
+
+    Returns
+    -------
+    dict
+        ``folder``, ``config`` (``config.json``), the fields of
+        ``status.json`` (``state``, ``step``, ``t``, ``process``,
+        heartbeat...), ``checkpoint`` (file, step, time and SHA-256 of the
+        newest), ``last`` (the last row of the series), ``snapshots`` (their
+        number), and the entries above where they apply; for a slot car,
+        ``swim_summary``.
+
+    Raises
+    ------
+    ValueError
+        If the folder holds no run or its ``config.json`` is not JSON.
+
+    See Also
+    --------
+    nhswim.cfd.run_case : Start a run.
+    nhswim.cfd.resume : Continue it.
+    nhswim.cfd.read_series : The whole time series.
+
+    Examples
+    --------
+    A run stopped by ``max_steps`` after two steps can be resumed from the
+    checkpoint of step 2, with no steps to redo:
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from nhswim.cfd import run_case, run_status
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     folder = Path(tmp) / "tg"
+    ...     _ = run_case("taylor-green", folder, n=16, nu=0.1, t_end=0.5,
+    ...                  series_every=1, max_steps=2, progress=False)
+    ...     st = run_status(folder)
+    >>> st["state"], st["step"], st["checkpoint"]["step"], st["snapshots"]
+    ('stopped', 2, 2, 0)
+    >>> st["resume_from"]["file"], st["resume_from"]["steps_to_redo"]
+    ('chk_00000002.npz', 0)
+    >>> round(st["last"]["t"], 4), st["config"]["n"]
+    (0.2973, 16)
     """
     folder = Path(folder)
     if not (folder / "config.json").exists():
