@@ -69,6 +69,35 @@ class SlotCarGeometry:
         (the paper's 0.068).
     inertia : float
         ``J / (rho L^4)`` about the anchor, per unit depth likewise (0.003).
+
+    Raises
+    ------
+    ValueError
+        If a value is out of its range or the fin does not end on body 2.
+
+    See Also
+    --------
+    nhswim.cfd.FinMotion : The motion of body 2 and its fin.
+    nhswim.cfd.SlotCarFlow : The coupled flow, fin and body.
+    nhswim.cfd.slotcar_case : The fin configurations of Table 2.
+
+    Examples
+    --------
+    Fin configuration 4 of Table 2 (``L_f/L2 = 0.5``, ``L_LE/L2 = 0.5``):
+    a chord of ``0.5 * 0.333 = 0.1665 L`` starting ``0.1665 L`` behind
+    the joint:
+
+    >>> from nhswim.cfd import SlotCarGeometry
+    >>> g = SlotCarGeometry(fin_length=0.5, fin_leading_edge=0.5)
+    >>> round(g.length, 6), round(g.fin_chord, 6), round(g.fin_start, 6)
+    (1.0, 0.1665, 0.1665)
+
+    A fin that would run past the end of body 2 is refused:
+
+    >>> SlotCarGeometry(fin_length=0.6, fin_leading_edge=0.5)
+    Traceback (most recent call last):
+    ...
+    ValueError: fin_length + fin_leading_edge = 1.1 is not in the allowed range (0, 1]: ...
     """
 
     L1: float = 0.667
@@ -133,6 +162,26 @@ class RotationState:
         Initial angle and angular velocity.
     speed : float
         Initial swimming speed ``U`` (the paper starts from ``1 L/T``).
+
+    See Also
+    --------
+    nhswim.cfd.FinMotion : Takes ``theta`` and its rates from this state.
+    nhswim.cfd.SlotCarFlow : Sets the trial accelerations from the fin's loads.
+
+    Examples
+    --------
+    One step of ``dt = 0.1`` with ``dOmega/dt = 2`` and ``dU/dt = -0.5``
+    from ``Omega = 1``, ``U = 1``: ``Omega = 1 + 0.1 * 2 = 1.2``,
+    ``theta = 0.1 (1 + 1.2) / 2 = 0.11`` (trapezoidal) and
+    ``U = 1 - 0.1 * 0.5 = 0.95``:
+
+    >>> from nhswim.cfd import RotationState
+    >>> rot = RotationState(omega=1.0, speed=1.0)
+    >>> rot.set_trial(0.1, 0.1, speed_rate=-0.5, alpha=2.0)
+    >>> rot.commit()
+    >>> theta, omega, alpha, speed, speed_rate = rot.current()
+    >>> round(rot.t, 6), round(theta, 6), round(omega, 6), round(speed, 6)
+    (0.1, 0.11, 1.2, 0.95)
     """
 
     def __init__(self, theta: float = 0.0, omega: float = 0.0, speed: float = 1.0) -> None:
@@ -196,6 +245,29 @@ class FinMotion(Motion):
         Stroke amplitude ``a`` (rad), in ``[0, pi/2)``.
     period : float
         Stroke period ``T`` (time units), ``> 0``.
+
+    See Also
+    --------
+    nhswim.cfd.SlotCarGeometry : The lengths.
+    nhswim.cfd.RotationState : The free rotation of body 1.
+    nhswim.cfd.angle_of_attack : The angle of attack along body 2.
+    nhswim.cfd.Motion : The interface this motion implements.
+
+    Examples
+    --------
+    With body 1 at rest, at ``t = 0`` the joint is at ``(L1/2, 0)`` and
+    body 2 turns at ``phidot = 2 pi a / T`` (``= 1.256637`` for
+    ``a = 0.2``, ``T = 1``); at ``t = T/4`` the stroke is at its peak
+    ``phi = a`` with ``phiddot = -a (2 pi / T)^2``:
+
+    >>> from nhswim.cfd import FinMotion, RotationState, SlotCarGeometry
+    >>> motion = FinMotion(SlotCarGeometry(), RotationState(), amplitude=0.2, period=1.0)
+    >>> k = motion.kinematics(0.0)
+    >>> round(k.x, 6), round(k.y, 6), round(k.theta, 6), round(k.omega, 6)
+    (0.3335, 0.0, 0.0, 1.256637)
+    >>> phi, phidot, phiddot = motion.phi(0.25)
+    >>> round(phi, 6), round(phidot, 6), round(phiddot, 6)
+    (0.2, 0.0, -7.895684)
     """
 
     def __init__(self, geometry: SlotCarGeometry, rotation: RotationState, amplitude: float,
@@ -246,6 +318,31 @@ def angle_of_attack(k: Kinematics, speed: float, s: np.ndarray) -> np.ndarray:
         ``-e2``, to the velocity of the point relative to the far field,
         anticlockwise positive, in ``(-pi, pi]``; zero where the point moves
         along the chord (the knife-edge condition).
+
+    See Also
+    --------
+    nhswim.cfd.zero_aoa_location : Where the angle of attack vanishes.
+    nhswim.cfd.joint_normal_velocity : The normal velocity it follows from.
+    nhswim.cfd.aoa_snapshots : The angle along body 2 over a period of a run.
+
+    Examples
+    --------
+    Body 1 at rest, stroke ``phi = a sin(2 pi t)`` with ``a = 0.2``,
+    swimming speed ``U = 0.25``.  At the peak of the stroke (``t = 1/4``)
+    body 2 does not turn and every point meets the stream at
+    ``alpha = -a``; at ``t = 0`` it turns at ``phidot = 2 pi a`` and
+    ``alpha(s) = -arctan(2 pi a s / U)`` (``-0.465769`` at ``s = 0.1``):
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import FinMotion, RotationState, SlotCarGeometry, angle_of_attack
+    >>> motion = FinMotion(SlotCarGeometry(), RotationState(), amplitude=0.2, period=1.0)
+    >>> s = np.array([0.1, 0.333])
+    >>> np.round(angle_of_attack(motion.kinematics(0.25), 0.25, s), 6)
+    array([-0.2, -0.2])
+    >>> np.round(angle_of_attack(motion.kinematics(0.0), 0.25, s), 6)
+    array([-0.465769, -1.03227 ])
+    >>> np.round(-np.arctan(2 * np.pi * 0.2 * s / 0.25), 6)
+    array([-0.465769, -1.03227 ])
     """
     s = np.asarray(s, float)
     e2 = np.array([math.cos(k.theta), math.sin(k.theta)])
@@ -264,6 +361,37 @@ def zero_aoa_location(k: Kinematics, speed: float) -> float:
     crossing is exact, extrapolated where it lies off body 2; ``nan`` when
     body 2 does not turn (``thetadot + phidot = 0``) and the normal velocity
     is uniform along it.
+
+    Parameters
+    ----------
+    k : Kinematics
+        Body-2 frame (origin at the joint), e.g. ``FinMotion.kinematics(t)``.
+    speed : float
+        Swimming speed ``U`` (``L/T``).
+
+    Returns
+    -------
+    float
+        ``L_NH = -v_n(0) / omega`` (length units), or ``nan``.
+
+    See Also
+    --------
+    nhswim.cfd.joint_normal_velocity : ``v_n(0)``.
+    nhswim.cfd.angle_of_attack : The angle along body 2.
+    nhswim.cfd.period_table : Its period means in a run (``L_NH_lsq``).
+
+    Examples
+    --------
+    Body 1 turning at ``Omega = -0.5`` through ``theta = 0`` at ``t = 0``,
+    stroke ``a = 0.2``, ``T = 1``: the joint moves normal to body 2 at
+    ``(L1/2) Omega = -0.16675`` and body 2 turns at
+    ``Omega + 2 pi a = 0.756637``, so
+    ``L_NH = 0.16675 / 0.756637 = 0.220383``:
+
+    >>> from nhswim.cfd import FinMotion, RotationState, SlotCarGeometry, zero_aoa_location
+    >>> motion = FinMotion(SlotCarGeometry(), RotationState(omega=-0.5), amplitude=0.2)
+    >>> round(zero_aoa_location(motion.kinematics(0.0), 0.25), 6)
+    0.220383
     """
     if k.omega == 0.0:
         return math.nan
@@ -276,6 +404,41 @@ def joint_normal_velocity(k: Kinematics, speed: float) -> float:
     Along ``n2 = (-sin(theta + phi), cos(theta + phi))``; with the angular
     velocity ``k.omega`` of body 2 it gives the normal velocity
     ``v_n(s) = v_n(0) + s omega`` of every point of body 2.
+
+    Parameters
+    ----------
+    k : Kinematics
+        Body-2 frame (origin at the joint), e.g. ``FinMotion.kinematics(t)``.
+    speed : float
+        Swimming speed ``U`` (``L/T``); the far-field fluid moves at
+        ``(U, 0)`` in the anchor frame.
+
+    Returns
+    -------
+    float
+        ``v_n(0)`` (``L/T``).
+
+    See Also
+    --------
+    nhswim.cfd.zero_aoa_location : Where ``v_n(s)`` vanishes.
+    nhswim.cfd.angle_of_attack : The angle along body 2.
+
+    Examples
+    --------
+    At ``t = 0`` body 2 lies along ``x`` (``phi = 0``, ``theta = 0``): the
+    stream ``(U, 0)`` has no normal component and the joint, turning with
+    body 1 at ``Omega = -0.5`` at the distance ``L1/2 = 0.3335``, moves
+    normal to body 2 at ``-0.16675``; it moves at ``U`` along body 2 when
+    body 2 is turned by ``pi/2``:
+
+    >>> import math
+    >>> from nhswim.cfd import FinMotion, RotationState, SlotCarGeometry, joint_normal_velocity
+    >>> motion = FinMotion(SlotCarGeometry(), RotationState(omega=-0.5), amplitude=0.2)
+    >>> round(joint_normal_velocity(motion.kinematics(0.0), 0.25), 6)
+    -0.16675
+    >>> still = FinMotion(SlotCarGeometry(), RotationState(theta=math.pi / 2), amplitude=0.0)
+    >>> round(joint_normal_velocity(still.kinematics(0.0), 0.25), 6)
+    0.25
     """
     return (k.u - speed) * -math.sin(k.theta) + k.v * math.cos(k.theta)
 
@@ -287,6 +450,45 @@ def strouhal_numbers(period: float, amplitude: float, speed: float, L2: float,
     ``St = f (2 A_m) / U_s`` with ``A_m = L2 max sin(phi) = L2 sin(a)``; the
     fixed-excursion value uses ``A_m = L2 sin(0.2)`` for every case (what
     Table 2 appears to use, see the theory notes), or ``fixed_excursion``.
+
+    Parameters
+    ----------
+    period : float
+        Stroke period ``T`` (``f = 1/T``).
+    amplitude : float
+        Stroke amplitude ``a`` (rad).
+    speed : float
+        Swimming speed ``U_s`` (``L/T``).
+    L2 : float
+        Length of body 2 (``L``).
+    fixed_excursion : float, optional
+        ``A_m`` of the fixed-excursion value (default ``L2 sin(0.2)``).
+
+    Returns
+    -------
+    dict
+        ``St``, ``St_fixed_Am``, ``A_m`` and ``A_m_fixed``.
+
+    See Also
+    --------
+    nhswim.cfd.swim_numbers : ``Re_L`` and both Strouhal numbers of a run.
+    nhswim.cfd.group_viscosity : The viscosity behind Table 2's ``Re_L``.
+
+    Examples
+    --------
+    Table 2's row ``case4_t10_a03_re3`` (``T = 1``, ``a = 0.3``,
+    ``Re_L = 1.65e4``) swims at ``U_s = Re_L nu / L``; its printed
+    ``St = 0.31`` is ``f 2 A_m / U_s`` with the fixed ``A_m = L2 sin(0.2)``,
+    not with ``A_m = L2 sin(0.3)``:
+
+    >>> import math
+    >>> from nhswim.cfd import group_viscosity, strouhal_numbers
+    >>> u_s = 1.65e4 * group_viscosity(3)
+    >>> st = strouhal_numbers(1.0, 0.3, u_s, 0.333)
+    >>> round(st["St_fixed_Am"], 3), round(st["St"], 3)
+    (0.312, 0.465)
+    >>> round(1.0 * 2 * 0.333 * math.sin(0.3) / u_s, 3)
+    0.465
     """
     f = 1.0 / period
     a_m = L2 * math.sin(amplitude)

@@ -105,10 +105,48 @@ def group_viscosity(group: int) -> float:
     The mean over the group's rows of ``2 f A_m L / (St Re_L)`` with the fixed
     ``A_m = L2 sin(0.2)`` and ``L = 1`` (see the module notes).
 
+    Parameters
+    ----------
+    group : int
+        Reynolds-number group ``W`` of the case names, 1, 2 or 3.
+
+    Returns
+    -------
+    float
+        ``nu`` in ``L^2/T``.
+
+    Raises
+    ------
+    ValueError
+        If ``group`` is not 1, 2 or 3.
+
+    See Also
+    --------
+    nhswim.cfd.slotcar_case : A row's parameters with this viscosity.
+    nhswim.cfd.strouhal_numbers : ``St`` in both conventions.
+    nhswim.cfd.swim_numbers : ``Re_L`` and ``St`` of a run.
+
     Examples
     --------
-    >>> round(group_viscosity(3) * 1e5, 3)
+    >>> import math
+    >>> from nhswim.cfd import TABLE2, group_viscosity
+    >>> nu = group_viscosity(3)
+    >>> round(nu * 1e5, 3)
     2.566
+
+    Every row of group 3 satisfies ``St Re_L / f = 2 A_m L / nu`` with that
+    one ``nu`` to within 4 %, ``a = 0.15 ... 0.4`` and ``T = 0.5 ... 4``
+    alike:
+
+    >>> a_m = 0.333 * math.sin(0.2)
+    >>> ratios = [r.st * r.re_L / r.frequency / (2 * a_m / nu) for r in TABLE2 if r.group == 3]
+    >>> len(ratios), round(min(ratios), 2), round(max(ratios), 2)
+    (12, 0.99, 1.04)
+
+    The groups' viscosities stand in the ratios 4 : 2 : 1:
+
+    >>> round(group_viscosity(1) / nu, 2), round(group_viscosity(2) / nu, 2)
+    (4.01, 2.0)
     """
     rows = [r for r in TABLE2 if r.group == group]
     if not rows:
@@ -126,6 +164,32 @@ def slotcar_case(name: str) -> dict:
         ``period``, ``amplitude``, ``group``, ``nu`` and the paper's values
         ``paper`` (a list of ``{resolution, Re_L, St, U_s}``, with ``U_s``
         derived as ``Re_L nu / L``).
+
+    Raises
+    ------
+    ValueError
+        If the name is not a case of Table 2 or an alias ``case1`` ... ``case4``.
+
+    See Also
+    --------
+    nhswim.cfd.group_viscosity : The viscosity of a Reynolds group.
+    nhswim.cfd.slotcar_config : A run configuration of the case.
+    nhswim.cfd.SlotCarGeometry : The fin configuration as a geometry.
+
+    Examples
+    --------
+    Case 4's baseline (alias ``case4``): fin configuration 4, ``T = 1``,
+    ``a = 0.2`` rad, group 3; the paper's ``Re_L = 9.28e3`` gives
+    ``U_s = 9280 nu = 0.2381 L/T``:
+
+    >>> from nhswim.cfd import slotcar_case
+    >>> c = slotcar_case("case4")
+    >>> c["name"], c["config"], c["fin_length"], c["fin_leading_edge"]
+    ('case4_t10_a02_re3', 4, 0.5, 0.5)
+    >>> c["period"], c["amplitude"], c["group"], round(c["nu"] * 1e5, 3)
+    (1.0, 0.2, 3, 2.566)
+    >>> [(p["resolution"], p["Re_L"], p["St"], round(p["U_s"], 4)) for p in c["paper"]]
+    [('R2', 9280.0, 0.58, 0.2381)]
     """
     full = _ALIASES.get(name, name)
     if full not in SLOTCAR_CASES:
