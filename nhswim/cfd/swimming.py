@@ -71,6 +71,38 @@ def period_table(df: pd.DataFrame, period: float, *, samples: int = 200) -> pd.D
         point runs off to infinity); with ``L_cp`` in the series,
         ``L_cp_mean`` (weighted by ``|F_n|``, since the centre of pressure is
         singular where the normal force changes sign) and ``L_cp_median``.
+
+    Raises
+    ------
+    ValueError
+        If ``period`` is not positive or the series lacks ``t``, ``U`` or ``fx``.
+
+    See Also
+    --------
+    nhswim.cfd.steady_state : The stopping rule on this table.
+    nhswim.cfd.extrapolated_speed : The steady speed from its ``U_mean``.
+    nhswim.cfd.phase_resolved : One period of the series on a phase grid.
+    nhswim.cfd.analyse_series : The whole analysis of a slot-car run.
+
+    Examples
+    --------
+    Three periods of ``U = 0.3 + 0.02 sin(2 pi t)`` and
+    ``F_x = 0.01 + 0.1 cos(2 pi t)`` (``T = 1``): every period has mean
+    speed 0.3, mean force 0.01 and force amplitude 0.1, and the speed does
+    not change from period to period:
+
+    >>> import numpy as np, pandas as pd
+    >>> t = np.linspace(0.0, 3.0, 601)
+    >>> series = pd.DataFrame({"t": t, "U": 0.3 + 0.02 * np.sin(2 * np.pi * t),
+    ...                        "fx": 0.01 + 0.1 * np.cos(2 * np.pi * t)})
+    >>> from nhswim.cfd import period_table
+    >>> tab = period_table(series, 1.0)
+    >>> tab["period"].tolist(), tab["t_start"].tolist()
+    ([0, 1, 2], [0.0, 1.0, 2.0])
+    >>> tab["U_mean"].round(6).tolist(), tab["U_change"].round(6).tolist()
+    ([0.3, 0.3, 0.3], [nan, 0.0, 0.0])
+    >>> tab["fx_mean"].round(6).tolist(), tab["fx_amplitude"].round(6).tolist()
+    ([0.01, 0.01, 0.01], [0.1, 0.1, 0.1])
     """
     if not (period > 0 and math.isfinite(period)):
         raise ValueError(f"period = {period!r} is not in the allowed range (0, inf)")
@@ -137,6 +169,51 @@ def steady_state(table: pd.DataFrame, *, force_tol: float = 0.05, speed_tol: flo
         ``steady`` (bool), ``period`` (first period of the first qualifying
         run, or None), ``periods_run``, ``force_ratio`` and ``speed_change``
         of the last period, and the tolerances.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Per-period table with ``period``, ``fx_mean``, ``fx_amplitude`` and
+        ``U_change`` (:func:`nhswim.cfd.period_table`).
+    force_tol : float
+        Largest ``|mean F_x| / amplitude(F_x)`` of a steady period.
+    speed_tol : float
+        Largest relative change of the mean speed of a steady period.
+    n_periods : int
+        Consecutive steady periods required.
+    min_periods : int
+        Periods to run at least before steady swimming is declared.
+
+    Raises
+    ------
+    ValueError
+        If a tolerance is not positive or a count is not an integer >= 1.
+
+    See Also
+    --------
+    nhswim.cfd.period_table : The table this tests.
+    nhswim.cfd.extrapolated_speed : The steady speed of a run not yet steady.
+    nhswim.cfd.slotcar_config : The tolerances of a slot-car run.
+
+    Examples
+    --------
+    The force ratio ``|mean F_x| / amplitude`` falls below 0.05 and the
+    speed change below ``1e-3`` from period 2 on, so with two consecutive
+    periods required the swimmer is steady from period 2 (found after
+    period 3); with at least five periods run, the first qualifying pair
+    that ends at or after the fifth period starts at period 3:
+
+    >>> import pandas as pd
+    >>> from nhswim.cfd import steady_state
+    >>> tab = pd.DataFrame({"period": range(6),
+    ...                     "fx_mean": [0.05, 0.02, 0.004, 0.002, 0.001, 0.001],
+    ...                     "fx_amplitude": 0.1,
+    ...                     "U_change": [float("nan"), 1e-2, 5e-4, 2e-4, 1e-4, 1e-4]})
+    >>> st = steady_state(tab, force_tol=0.05, speed_tol=1e-3, n_periods=2)
+    >>> st["steady"], st["period"], st["periods_run"], round(st["force_ratio"], 6)
+    (True, 2, 6, 0.01)
+    >>> steady_state(tab, n_periods=2, min_periods=5)["period"]
+    3
     """
     for name, v in (("force_tol", force_tol), ("speed_tol", speed_tol)):
         if not (v > 0 and math.isfinite(v)):
@@ -165,7 +242,53 @@ def steady_state(table: pd.DataFrame, *, force_tol: float = 0.05, speed_tol: flo
 
 def phase_resolved(df: pd.DataFrame, period: float, *, samples: int = 200,
                    which: int = -1) -> pd.DataFrame:
-    """The series over one complete period (default the last) on a uniform phase grid."""
+    """The series over one complete period (default the last) on a uniform phase grid.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Per-step series with ``t`` and numeric columns.
+    period : float
+        Stroke period ``T``.
+    samples : int
+        Phases per period.
+    which : int
+        Period index ``k`` (``t`` in ``[k T, (k+1) T]``); negative counts
+        from the last complete period (-1).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``phase`` (``0, 1/samples, ...``), ``t`` and every numeric column,
+        interpolated linearly in time.
+
+    Raises
+    ------
+    ValueError
+        If the series holds no complete period or ``which`` is not one.
+
+    See Also
+    --------
+    nhswim.cfd.period_table : Means and amplitudes of every period.
+    nhswim.cfd.aoa_at : The angle of attack on these rows.
+    nhswim.cfd.plot_fin_aoa : Draws such a period.
+
+    Examples
+    --------
+    The last of three periods of ``U = 0.3 + 0.02 sin(2 pi t)`` on four
+    phases:
+
+    >>> import numpy as np, pandas as pd
+    >>> t = np.linspace(0.0, 3.0, 601)
+    >>> series = pd.DataFrame({"t": t, "U": 0.3 + 0.02 * np.sin(2 * np.pi * t),
+    ...                        "fx": 0.01 + 0.1 * np.cos(2 * np.pi * t)})
+    >>> from nhswim.cfd import phase_resolved
+    >>> ph = phase_resolved(series, 1.0, samples=4)
+    >>> ph["phase"].tolist(), ph["t"].tolist()
+    ([0.0, 0.25, 0.5, 0.75], [2.0, 2.25, 2.5, 2.75])
+    >>> ph["U"].round(6).tolist()
+    [0.3, 0.32, 0.3, 0.28]
+    """
     table_periods = int(math.floor(df["t"].iloc[-1] / period + 1e-9))
     if table_periods < 1:
         raise ValueError("the series holds no complete period")
@@ -181,6 +304,45 @@ def swim_numbers(u_s: float, nu: float, period: float, amplitude: float, L: floa
 
     ``St = f 2 A_m / U_s`` with ``A_m = L2 sin(a)`` (the stated definition)
     and ``St_fixed_Am`` with ``A_m = L2 sin(0.2)`` (what Table 2 appears to use).
+
+    Parameters
+    ----------
+    u_s : float
+        Steady swimming speed (``L/T``).
+    nu : float
+        Kinematic viscosity (``L^2/T``).
+    period : float
+        Stroke period ``T``.
+    amplitude : float
+        Stroke amplitude ``a`` (rad).
+    L, L2 : float
+        Length of the swimmer and of body 2.
+
+    Returns
+    -------
+    dict
+        ``U_s``, ``Re_L``, ``St`` and ``St_fixed_Am``.
+
+    See Also
+    --------
+    nhswim.cfd.strouhal_numbers : The Strouhal numbers with the excursions.
+    nhswim.cfd.group_viscosity : Table 2's viscosities.
+    nhswim.cfd.analyse_series : Calls this with the last period's mean speed.
+
+    Examples
+    --------
+    Case 4's baseline swims in the paper at ``Re_L = 9.28e3``, so
+    ``U_s = Re_L nu / L``; with ``a = 0.2`` both conventions agree,
+    ``St = 2 * 0.333 sin(0.2) / U_s = 0.556`` (the table prints 0.58: its
+    row lies 4 % off the group's mean ``nu``):
+
+    >>> from nhswim.cfd import group_viscosity, swim_numbers
+    >>> nu = group_viscosity(3)
+    >>> out = swim_numbers(9.28e3 * nu, nu, 1.0, 0.2, 1.0, 0.333)
+    >>> round(out["U_s"], 4), round(out["Re_L"], 3), round(out["St"], 3)
+    (0.2381, 9280.0, 0.556)
+    >>> round(out["St_fixed_Am"], 3)
+    0.556
     """
     f = 1.0 / period
     return {"U_s": u_s, "Re_L": u_s * L / nu, "St": f * 2 * L2 * math.sin(amplitude) / u_s,
@@ -212,6 +374,37 @@ def aoa_snapshots(df: pd.DataFrame, motion, period: float, *, n: int = 10,
     DataFrame
         Long format: ``instant``, ``t``, ``s``, ``alpha`` (rad), and per
         instant ``L_NH``.
+
+    Raises
+    ------
+    TypeError
+        If ``motion`` is not a :class:`nhswim.cfd.FinMotion`.
+
+    See Also
+    --------
+    nhswim.cfd.angle_of_attack : The angle at one instant.
+    nhswim.cfd.aoa_at : The angle at one point over every row.
+    nhswim.cfd.plot_fin_aoa : Draws these snapshots.
+
+    Examples
+    --------
+    Body 1 held at ``theta = 0``, stroke ``a = 0.2``, ``T = 1``, speed
+    ``U = 0.25``; four instants of the last period: at the stroke peaks
+    (``t = 2.25``, ``2.75``) ``alpha = -/+ a`` all along body 2, at
+    ``phi = 0`` (``t = 2``, ``2.5``) ``alpha(s) = -/+ arctan(2 pi a s / U)``
+    (``0.465769`` at ``s = 0.1``, ``1.03227`` at ``s = 0.333``):
+
+    >>> import numpy as np, pandas as pd
+    >>> from nhswim.cfd import FinMotion, RotationState, SlotCarGeometry
+    >>> motion = FinMotion(SlotCarGeometry(), RotationState(), amplitude=0.2, period=1.0)
+    >>> t = np.linspace(0.0, 3.0, 601)
+    >>> series = pd.DataFrame({"t": t, "U": 0.25, "theta": 0.0, "omega": 0.0})
+    >>> from nhswim.cfd import aoa_snapshots
+    >>> snap = aoa_snapshots(series, motion, 1.0, n=4, s=np.array([0.1, 0.333]))
+    >>> snap.groupby("instant")["t"].first().tolist()
+    [2.0, 2.25, 2.5, 2.75]
+    >>> snap["alpha"].round(6).tolist()
+    [-0.465769, -1.03227, -0.2, -0.2, 0.465769, 1.03227, 0.2, 0.2]
     """
     from nhswim.cfd.slotcar import FinMotion, angle_of_attack, zero_aoa_location
 
@@ -256,6 +449,41 @@ def aoa_at(df: pd.DataFrame, motion, s: float) -> np.ndarray:
         The run's fin motion; its rotation state is restored afterwards.
     s : float
         Distance along body 2 (e.g. the period-mean zero-AOA point).
+
+    Returns
+    -------
+    ndarray
+        ``alpha`` (rad), one value per row.
+
+    Raises
+    ------
+    TypeError
+        If ``motion`` is not a :class:`nhswim.cfd.FinMotion`.
+    ValueError
+        If ``s`` is not finite.
+
+    See Also
+    --------
+    nhswim.cfd.aoa_snapshots : The angle along body 2 at several instants.
+    nhswim.cfd.angle_of_attack : The angle at one instant.
+    nhswim.cfd.phase_resolved : The rows of one period.
+
+    Examples
+    --------
+    At ``s = 0.1`` on the last period of body 2 stroking with ``a = 0.2``
+    (``T = 1``, ``U = 0.25``, body 1 held): ``-/+ arctan(2 pi a 0.1 / U)``
+    at ``phi = 0``, ``-/+ a`` at the stroke peaks:
+
+    >>> import numpy as np, pandas as pd
+    >>> from nhswim.cfd import FinMotion, RotationState, SlotCarGeometry
+    >>> motion = FinMotion(SlotCarGeometry(), RotationState(), amplitude=0.2, period=1.0)
+    >>> t = np.linspace(0.0, 3.0, 601)
+    >>> series = pd.DataFrame({"t": t, "U": 0.25, "theta": 0.0, "omega": 0.0})
+    >>> from nhswim.cfd import aoa_at, phase_resolved
+    >>> np.round(aoa_at(phase_resolved(series, 1.0, samples=4), motion, 0.1), 6)
+    array([-0.465769, -0.2     ,  0.465769,  0.2     ])
+    >>> round(float(np.arctan(2 * np.pi * 0.2 * 0.1 / 0.25)), 6)
+    0.465769
     """
     from nhswim.cfd.slotcar import FinMotion, angle_of_attack
 
@@ -285,6 +513,41 @@ def extrapolated_speed(table: pd.DataFrame, *, spacing: int = 5) -> dict[str, fl
         (periods still needed to come within 1 % of it), or NaN values when
         the last means are not relaxing geometrically (``0 < r < 1`` fails)
         or fewer than ``2 spacing + 1`` periods are complete.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Per-period table with ``U_mean`` (:func:`nhswim.cfd.period_table`).
+    spacing : int
+        Periods between the three means.
+
+    Raises
+    ------
+    ValueError
+        If ``spacing`` is not an integer >= 1.
+
+    See Also
+    --------
+    nhswim.cfd.period_table : The period means.
+    nhswim.cfd.steady_state : Whether the run is steady already.
+    nhswim.cfd.analyse_series : Reports it with the run's numbers.
+
+    Examples
+    --------
+    Period means ``U_k = 0.3 + 0.1 * 0.8^k`` (``k = 0 ... 10``) relax to
+    ``U_s = 0.3`` with ratio 0.8; Aitken's formula is exact for them, and
+    the last mean, ``0.1 * 0.8^10`` above the limit, needs
+    ``ln(0.003 / (0.1 * 0.8^10)) / ln(0.8) = 5.714`` more periods to come
+    within 1 %:
+
+    >>> import numpy as np, pandas as pd
+    >>> from nhswim.cfd import extrapolated_speed
+    >>> tab = pd.DataFrame({"U_mean": 0.3 + 0.1 * 0.8 ** np.arange(11)})
+    >>> out = extrapolated_speed(tab)
+    >>> round(out["U_s_extrapolated"], 6), round(out["ratio"], 6), round(out["periods_to_1pct"], 3)
+    (0.3, 0.8, 5.714)
+    >>> round(float(np.log(0.003 / (0.1 * 0.8**10)) / np.log(0.8)), 3)
+    5.714
     """
     if not (isinstance(spacing, int) and spacing >= 1):
         raise ValueError(f"spacing = {spacing!r} is not an integer >= 1")
