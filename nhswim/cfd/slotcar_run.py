@@ -103,6 +103,44 @@ def slotcar_config(name: str, *, max_periods: int | None = None, t_end: float | 
     **overrides
         Any key of :data:`SLOTCAR_DEFAULTS`, plus the solver options ``dt``,
         ``fourier``, ``cfl_max``, ``pressure_solver``; ``None`` values are ignored.
+
+    Returns
+    -------
+    dict
+        ``case`` (the full Table 2 name), every option with its default
+        filled in, ``nu`` (the Reynolds group's viscosity unless given) and
+        ``t_end``.
+
+    Raises
+    ------
+    ValueError
+        If the name is not a Table 2 case, an option is unknown or a value is
+        out of its range (the message names the field).
+
+    See Also
+    --------
+    nhswim.cfd.slotcar_case : The row's physical parameters.
+    nhswim.cfd.SlotCarCase : The stepper of this configuration.
+    nhswim.cfd.case_config : Passes Table 2 names on to this function.
+    nhswim.cfd.run_case : Runs it into a run folder.
+
+    Examples
+    --------
+    ``max_periods`` counts stroke periods: three periods of
+    ``case4_t20_a02_re3`` (``T = 2``) end at ``t = 6``; the viscosity is
+    that of Reynolds group 3:
+
+    >>> from nhswim.cfd import group_viscosity, slotcar_config
+    >>> cfg = slotcar_config("case4_t20_a02_re3", max_periods=3)
+    >>> cfg["case"], cfg["t_end"], cfg["resolution"], cfg["coupling"]
+    ('case4_t20_a02_re3', 6.0, 'coarse', 'explicit')
+    >>> cfg["nu"] == group_viscosity(3), round(cfg["nu"] * 1e5, 3)
+    (True, 2.566)
+
+    Without a limit the run stops at steady swimming or after 100 periods:
+
+    >>> slotcar_config("case2", resolution="C0")["t_end"]
+    100.0
     """
     row = slotcar_case(name)
     if max_periods is not None:
@@ -164,6 +202,29 @@ class SlotCarCase:
         The coupled flow, fin and body.
     row : dict
         The case's parameters and the paper's values (:func:`slotcar_case`).
+
+    See Also
+    --------
+    nhswim.cfd.slotcar_config : The configuration it takes.
+    nhswim.cfd.SlotCarFlow : The coupled flow, fin and body it steps.
+    nhswim.cfd.run_case : The run loop that drives it.
+    nhswim.cfd.analyse_series : The analysis of its series.
+
+    Examples
+    --------
+    Case 4 on the coarsest grid ``C0`` (160 x 112 cells), starting from the
+    uniform stream at ``1 L/T``; the step keeps at least 50 steps per
+    stroke period:
+
+    >>> from nhswim.cfd import SlotCarCase, slotcar_config
+    >>> case = SlotCarCase(slotcar_config("case4", resolution="C0", max_periods=2))
+    >>> case.period, case.row["name"], case.solver.grid.shape
+    (1.0, 'case4_t10_a02_re3', (160, 112))
+    >>> round(case.geometry.fin_chord, 6), round(case.geometry.fin_start, 6)
+    (0.1665, 0.1665)
+    >>> state = case.initial_state()
+    >>> round(float(state.u.mean()), 6), bool(case.choose_dt(state) <= case.period / 50)
+    (1.0, True)
     """
 
     def __init__(self, cfg: dict) -> None:
@@ -312,6 +373,49 @@ def analyse_series(cfg: dict, series: pd.DataFrame) -> dict:
         instants), ``numbers`` (``U_s`` = the last period's mean speed,
         ``Re_L``, ``St`` in both conventions, ``L_NH`` and ``L_cp`` over
         ``L2``, amplitudes of ``theta`` and ``F_n``) and ``paper``.
+
+    Parameters
+    ----------
+    cfg : dict
+        The run's configuration (:func:`nhswim.cfd.slotcar_config`).
+    series : pandas.DataFrame
+        Its per-step series (:func:`nhswim.cfd.read_series`), at least
+        ``t``, ``U``, ``fx``, ``theta``, ``omega``.
+
+    See Also
+    --------
+    nhswim.cfd.period_table : The per-period table.
+    nhswim.cfd.steady_state : The steady-swim test.
+    nhswim.cfd.swim_numbers : ``U_s``, ``Re_L`` and ``St``.
+    nhswim.cfd.run_status : Reports this for a slot-car run in progress.
+
+    Examples
+    --------
+    A synthetic series of case 4 swimming at a constant ``U = 0.25`` with
+    a force that averages to zero over each period: steady from the first
+    period whose speed change is known (period 1), ``Re_L = U L / nu =
+    0.25 / 2.566e-5``, ``St = 2 * 0.333 sin(0.2) / 0.25 = 0.529``, and the
+    amplitudes of ``theta`` and ``F_n`` as imposed:
+
+    >>> import math
+    >>> import numpy as np, pandas as pd
+    >>> from nhswim.cfd import analyse_series, slotcar_config
+    >>> cfg = slotcar_config("case4", min_periods=1)
+    >>> t = np.linspace(0.0, 4.0, 801)
+    >>> w = 2 * np.pi
+    >>> series = pd.DataFrame({"t": t, "U": 0.25, "fx": 0.1 * np.sin(w * t),
+    ...                        "theta": 0.05 * np.sin(w * t),
+    ...                        "omega": 0.05 * w * np.cos(w * t), "F_n": 0.2 * np.cos(w * t)})
+    >>> res = analyse_series(cfg, series)
+    >>> res["swim"]["steady"], res["swim"]["period"], res["swim"]["periods_run"]
+    (True, 1, 4)
+    >>> n = res["numbers"]
+    >>> round(n["U_s"], 6), round(n["Re_L"], 1), round(n["St"], 3)
+    (0.25, 9742.1, 0.529)
+    >>> round(n["theta_amplitude"], 6), round(n["F_n_amplitude"], 6)
+    (0.05, 0.2)
+    >>> round(0.25 / cfg["nu"], 1), round(2 * 0.333 * math.sin(0.2) / 0.25, 3)
+    (9742.1, 0.529)
     """
     from nhswim.cfd.slotcar import FinMotion, RotationState
 
@@ -402,6 +506,37 @@ def run_table(cases, root, *, executor=None, **options) -> list[dict]:
     -------
     list of dict
         Per case: ``case``, ``folder``, ``state``, ``step``, ``t`` and the swim status.
+
+    Raises
+    ------
+    ValueError
+        If a name is not a Table 2 case or an option is not valid; every
+        name and the options are checked before anything runs.
+
+    See Also
+    --------
+    nhswim.cfd.run_case : Runs one case.
+    nhswim.cfd.resume : Continues an interrupted one.
+    nhswim.cfd.run_status : The state of each folder.
+    nhswim.cfd.slotcar_config : The options of a slot-car case.
+
+    Examples
+    --------
+    A slot-car run takes minutes even on the coarsest grid, so this only
+    shows the checks: an unknown name is refused before any folder is
+    made.
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from nhswim.cfd import run_table
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     try:
+    ...         run_table(["case4", "case5"], Path(tmp) / "runs", resolution="C0")
+    ...     except ValueError as exc:
+    ...         print(exc)
+    ...     print((Path(tmp) / "runs").exists())
+    case = 'case5' is not one of [...]
+    False
     """
     names = [slotcar_case(c)["name"] for c in cases]  # validates every name first
     slotcar_config(names[0], **{k: v for k, v in options.items()
