@@ -186,7 +186,7 @@ def read_series(folder: str | os.PathLike) -> pd.DataFrame:
         One row per ``series_every`` steps (and one for the last step): the
         solver's integral quantities ``t``, ``step``, ``dt``, ``inflow``,
         ``kinetic_energy``, ``max_divergence``, ``net_flux``, ``courant``,
-        ``max_speed`` (:meth:`nhswim.cfd.Solver.diagnostics`), with the body
+        ``max_speed`` (``Solver.diagnostics``), with the body
         loads or, for a slot car, the fin and body quantities.
 
     See Also

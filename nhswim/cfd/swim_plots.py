@@ -43,6 +43,37 @@ def plot_transient(series: pd.DataFrame, period: float = 1.0, *, title: str | No
         Stroke period ``T``.
     title : str, optional
         Figure title (e.g. the case and resolution).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels, thrust, ``U`` and ``theta`` in degrees against
+        ``t/T``, each with its mean over the last period as a dashed line.
+
+    See Also
+    --------
+    nhswim.cfd.read_series : The series of a run folder.
+    nhswim.cfd.plot_fields : The paper's Fig. 5.
+    nhswim.cfd.plot_fin_aoa : The paper's Fig. 6.
+    nhswim.cfd.period_table : The period means as numbers.
+
+    Examples
+    --------
+    On a synthetic series the dashed lines sit at the last period's means:
+    thrust ``0.02``, speed ``0.25 L/T`` and ``theta = 0.1 rad = 5.7296``
+    degrees:
+
+    >>> import matplotlib.pyplot as plt
+    >>> import numpy as np, pandas as pd
+    >>> from nhswim.cfd import plot_transient
+    >>> t = np.linspace(0.0, 3.0, 301)
+    >>> wave = np.sin(2 * np.pi * t)
+    >>> series = pd.DataFrame({"t": t, "fx": -0.02 + 0.1 * wave, "U": 0.25 + 0.01 * wave,
+    ...                        "theta": 0.1 + 0.05 * wave})
+    >>> fig = plot_transient(series, 1.0, title="synthetic")
+    >>> [round(float(ax.lines[1].get_ydata()[0]), 4) for ax in fig.axes]
+    [0.02, 0.25, 5.7296]
+    >>> plt.close(fig)
     """
     fig, ax = _figure(3, 1, (6.0, 6.5))
     t = series["t"].to_numpy() / period
@@ -89,6 +120,47 @@ def plot_fields(x: np.ndarray, y: np.ndarray, fields: dict[str, np.ndarray], *,
         Draws bodies 1 and 2 at ``theta``, ``phi`` when given.
     window : tuple of float
         ``(x0, x1, y0, y1)`` shown.
+    theta, phi : float
+        Body-1 angle and stroke angle (rad) at which the bodies are drawn.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three contour panels (``u``, ``v``, vorticity) with their colour bars.
+
+    Raises
+    ------
+    ValueError
+        If the window holds no cell centres.
+
+    See Also
+    --------
+    nhswim.cfd.write_snapshot : The snapshots these fields come from.
+    nhswim.cfd.plot_transient : The paper's Fig. 4.
+    nhswim.cfd.plot_fin_aoa : The paper's Fig. 6.
+
+    Examples
+    --------
+    Bodies drawn at ``theta = 0``, ``phi = 0.2``: the joint at
+    ``(L1/2, 0) = (0.3335, 0)`` and the end of body 2 at
+    ``0.3335 + 0.333 (cos 0.2, sin 0.2) = (0.6599, 0.0662)``:
+
+    >>> import matplotlib.pyplot as plt
+    >>> import numpy as np
+    >>> from nhswim.cfd import SlotCarGeometry, plot_fields
+    >>> x, y = np.linspace(0.0, 1.4, 15), np.linspace(-0.35, 0.35, 8)
+    >>> X, Y = np.meshgrid(x, y)
+    >>> fields = {"u": 1.0 + 0.0 * X, "v": 0.1 * np.sin(2 * np.pi * X),
+    ...           "vorticity": 0.2 * np.pi * np.cos(2 * np.pi * X)}
+    >>> fig = plot_fields(x, y, fields, geometry=SlotCarGeometry(), phi=0.2)
+    >>> len(fig.axes), [float(v) for v in fig.axes[0].get_xlim()]
+    (6, [0.0, 1.4])
+    >>> bodies, joint = fig.axes[0].lines
+    >>> np.round(bodies.get_xydata()[1:], 4).tolist(), np.round(joint.get_xydata(), 4).tolist()
+    ([[0.3335, 0.0], [0.6599, 0.0662]], [[0.3335, 0.0]])
+    >>> plt.close(fig)
     """
     x0, x1, y0, y1 = window
     ix = (x >= x0) & (x <= x1)
@@ -135,6 +207,43 @@ def plot_fin_aoa(aoa: pd.DataFrame, phase: pd.DataFrame, *, L2: float,
     mean_l_nh : float, optional
         The period-mean zero-AOA point to mark (e.g. ``L_NH_lsq`` of the
         period table); default the mean of the instants' points.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels: ``alpha(s)`` at each instant with its zero-AOA point
+        and their mean (dash-dotted), ``alpha`` at that mean point over the
+        period, and ``L_cp / L2`` over the period.
+
+    See Also
+    --------
+    nhswim.cfd.aoa_snapshots : The angle-of-attack table.
+    nhswim.cfd.phase_resolved : The period table.
+    nhswim.cfd.aoa_at : Its ``alpha_at_mean`` column.
+    nhswim.cfd.plot_transient : The paper's Fig. 4.
+
+    Examples
+    --------
+    Two instants with zero-AOA points at ``0.1`` and ``0.2``: the mean
+    point is marked at ``0.15 / 0.333 = 0.4505`` of body 2, and the angle
+    at it is drawn in degrees:
+
+    >>> import matplotlib.pyplot as plt
+    >>> import numpy as np, pandas as pd
+    >>> from nhswim.cfd import plot_fin_aoa
+    >>> aoa = pd.DataFrame({"instant": [0, 0, 1, 1], "s": [0.0, 0.333, 0.0, 0.333],
+    ...                     "alpha": [0.1, -0.1, 0.2, -0.2], "L_NH": [0.1, 0.1, 0.2, 0.2]})
+    >>> phase = pd.DataFrame({"phase": np.arange(4) / 4, "L_NH": 0.15,
+    ...                       "alpha_at_mean": [0.0, 0.1, 0.0, -0.1], "L_cp": 0.1665})
+    >>> fig = plot_fin_aoa(aoa, phase, L2=0.333)
+    >>> left, middle, right = fig.axes
+    >>> round(float(left.lines[4].get_xdata()[0]), 4)
+    0.4505
+    >>> np.round(middle.lines[0].get_ydata(), 4).tolist()
+    [0.0, 5.7296, 0.0, -5.7296]
+    >>> plt.close(fig)
     """
     fig, ax = _figure(1, 3, (12.0, 3.8))
     a0, a1, a2 = ax[0]
