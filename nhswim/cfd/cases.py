@@ -333,6 +333,12 @@ def _axis(n: int, lo: float, hi: float, stretch: float):
 def build_case(cfg: dict) -> tuple[Solver | ImmersedCase, FlowState]:
     """Stepper and initial state of a case configuration (see :func:`case_config`).
 
+    Parameters
+    ----------
+    cfg : dict
+        A case configuration; it is completed and validated again by
+        :func:`case_config` (run-control keys are ignored).
+
     Returns
     -------
     stepper, state

@@ -378,6 +378,9 @@ def run_case(case: str, folder: str | os.PathLike, *, progress: bool = True,
         ``overwrite``.
     progress : bool
         Show a progress bar with time-to-go (only on a terminal; needs tqdm).
+    overwrite : bool
+        Replace a run already in ``folder`` (its series, status, checkpoints
+        and snapshots are removed first).
     **options
         Case options (see :func:`nhswim.cfd.cases.case_config`) and run
         options from :data:`RUN_DEFAULTS`.
@@ -463,9 +466,17 @@ def resume(folder: str | os.PathLike, *, progress: bool = True, **changes) -> di
     ----------
     folder : path
         The run folder.
+    progress : bool
+        Show a progress bar with time-to-go (only on a terminal; needs tqdm).
     **changes
         New values for ``t_end`` or run options; any other key must equal the
         checkpoint's configuration.
+
+    Returns
+    -------
+    dict
+        As :func:`nhswim.cfd.run_case` (``state``, ``step``, ``t``), with
+        ``fallback`` when newer checkpoints were passed over.
 
     Raises
     ------

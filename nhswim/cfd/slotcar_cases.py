@@ -157,6 +157,12 @@ def group_viscosity(group: int) -> float:
 def slotcar_case(name: str) -> dict:
     """Physical parameters of a named Table 2 case.
 
+    Parameters
+    ----------
+    name : str
+        A name of ``nhswim.cfd.SLOTCAR_CASES`` (the rows of Table 2) or an
+        alias ``case1`` ... ``case4``.
+
     Returns
     -------
     dict

@@ -363,6 +363,14 @@ class SlotCarCase:
 def analyse_series(cfg: dict, series: pd.DataFrame) -> dict:
     """Analysis of a slot-car run's per-step series (needs no grid or flow).
 
+    Parameters
+    ----------
+    cfg : dict
+        The run's configuration (:func:`nhswim.cfd.slotcar_config`).
+    series : pandas.DataFrame
+        Its per-step series (:func:`nhswim.cfd.read_series`), at least
+        ``t``, ``U``, ``fx``, ``theta``, ``omega``.
+
     Returns
     -------
     dict
@@ -373,14 +381,6 @@ def analyse_series(cfg: dict, series: pd.DataFrame) -> dict:
         instants), ``numbers`` (``U_s`` = the last period's mean speed,
         ``Re_L``, ``St`` in both conventions, ``L_NH`` and ``L_cp`` over
         ``L2``, amplitudes of ``theta`` and ``F_n``) and ``paper``.
-
-    Parameters
-    ----------
-    cfg : dict
-        The run's configuration (:func:`nhswim.cfd.slotcar_config`).
-    series : pandas.DataFrame
-        Its per-step series (:func:`nhswim.cfd.read_series`), at least
-        ``t``, ``U``, ``fx``, ``theta``, ``omega``.
 
     See Also
     --------

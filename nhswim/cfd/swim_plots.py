@@ -118,10 +118,10 @@ def plot_fields(x: np.ndarray, y: np.ndarray, fields: dict[str, np.ndarray], *,
         (the snapshot layout).
     geometry : SlotCarGeometry, optional
         Draws bodies 1 and 2 at ``theta``, ``phi`` when given.
-    window : tuple of float
-        ``(x0, x1, y0, y1)`` shown.
     theta, phi : float
         Body-1 angle and stroke angle (rad) at which the bodies are drawn.
+    window : tuple of float
+        ``(x0, x1, y0, y1)`` shown.
     title : str, optional
         Figure title.
 

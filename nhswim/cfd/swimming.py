@@ -163,13 +163,6 @@ def steady_state(table: pd.DataFrame, *, force_tol: float = 0.05, speed_tol: flo
     Case 4 run started at 1.7 times its medium speed met both tolerances
     after 5 periods, with the speed still falling by 0.04 % a period).
 
-    Returns
-    -------
-    dict
-        ``steady`` (bool), ``period`` (first period of the first qualifying
-        run, or None), ``periods_run``, ``force_ratio`` and ``speed_change``
-        of the last period, and the tolerances.
-
     Parameters
     ----------
     table : pandas.DataFrame
@@ -183,6 +176,13 @@ def steady_state(table: pd.DataFrame, *, force_tol: float = 0.05, speed_tol: flo
         Consecutive steady periods required.
     min_periods : int
         Periods to run at least before steady swimming is declared.
+
+    Returns
+    -------
+    dict
+        ``steady`` (bool), ``period`` (first period of the first qualifying
+        run, or None), ``periods_run``, ``force_ratio`` and ``speed_change``
+        of the last period, and the tolerances.
 
     Raises
     ------
@@ -506,6 +506,13 @@ def extrapolated_speed(table: pd.DataFrame, *, spacing: int = 5) -> dict[str, fl
     ``U_s = U_2 - (U_2 - U_1)^2 / (U_2 - 2 U_1 + U_0)`` and the ratio
     ``r = ((U_2 - U_1)/(U_1 - U_0))^(1/spacing)``.
 
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Per-period table with ``U_mean`` (:func:`nhswim.cfd.period_table`).
+    spacing : int
+        Periods between the three means.
+
     Returns
     -------
     dict
@@ -513,13 +520,6 @@ def extrapolated_speed(table: pd.DataFrame, *, spacing: int = 5) -> dict[str, fl
         (periods still needed to come within 1 % of it), or NaN values when
         the last means are not relaxing geometrically (``0 < r < 1`` fails)
         or fewer than ``2 spacing + 1`` periods are complete.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        Per-period table with ``U_mean`` (:func:`nhswim.cfd.period_table`).
-    spacing : int
-        Periods between the three means.
 
     Raises
     ------
