@@ -206,7 +206,8 @@ def case_config(case: str, **overrides) -> dict:
     Parameters
     ----------
     case : str
-        One of :data:`CASES`.
+        One of ``nhswim.cfd.CASES`` or a Table 2 slot-car name
+        (``nhswim.cfd.SLOTCAR_CASES``, aliases ``case1`` ... ``case4``).
     **overrides
         Any of ``n`` (cells per unit direction), ``nu`` (kinematic viscosity)
         or ``re`` (sets ``nu = 1/re`` for unit velocity and length scales),
@@ -342,11 +343,12 @@ def build_case(cfg: dict) -> tuple[Solver | ImmersedCase, FlowState]:
     Returns
     -------
     stepper, state
-        A :class:`~nhswim.cfd.solver.Solver` for a case without bodies, an
-        :class:`~nhswim.cfd.body_config.ImmersedCase` (same ``step``,
+        A :class:`~nhswim.cfd.Solver` for a case without bodies, an
+        :class:`~nhswim.cfd.ImmersedCase` (same ``step``,
         ``choose_dt`` and ``diagnostics``, stepping through
-        :class:`~nhswim.cfd.coupling.ImmersedFlow`) for a case with bodies;
-        and the initial :class:`~nhswim.cfd.solver.FlowState`.
+        :class:`~nhswim.cfd.ImmersedFlow`) for a case with bodies, a
+        :class:`~nhswim.cfd.SlotCarCase` for a Table 2 case; and the initial
+        :class:`~nhswim.cfd.FlowState`.
 
     See Also
     --------

@@ -372,7 +372,7 @@ def run_case(case: str, folder: str | os.PathLike, *, progress: bool = True,
     Parameters
     ----------
     case : str
-        A case name from :data:`nhswim.cfd.cases.CASES`.
+        A case name from ``nhswim.cfd.CASES`` or a Table 2 slot-car name.
     folder : path
         Run folder (created).  An existing run there is refused unless
         ``overwrite``.
@@ -382,8 +382,10 @@ def run_case(case: str, folder: str | os.PathLike, *, progress: bool = True,
         Replace a run already in ``folder`` (its series, status, checkpoints
         and snapshots are removed first).
     **options
-        Case options (see :func:`nhswim.cfd.cases.case_config`) and run
-        options from :data:`RUN_DEFAULTS`.
+        Case options (see :func:`~nhswim.cfd.case_config`) and run
+        options from ``nhswim.cfd.run.RUN_DEFAULTS`` (``series_every``,
+        ``checkpoint_every``, ``snapshot_interval``, ``keep_checkpoints``,
+        ``max_steps``, ``series_parquet``).
 
     Returns
     -------

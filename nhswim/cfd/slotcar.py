@@ -294,7 +294,7 @@ class FinMotion(Motion):
             ax=h * (-al * s - om * om * c), ay=h * (al * c - om * om * s), alpha=al + phdd)
 
     def fin(self, *, margin: float | None = None, name: str = "fin") -> Body:
-        """The fin as an immersed :class:`~nhswim.cfd.bodies.Body` moving with body 2."""
+        """The fin as an immersed :class:`~nhswim.cfd.Body` moving with body 2."""
         return Body(self.geometry.fin_shape(margin=margin), self, name=name)
 
 

@@ -94,14 +94,18 @@ def slotcar_config(name: str, *, max_periods: int | None = None, t_end: float | 
     Parameters
     ----------
     name : str
-        A name of :data:`nhswim.cfd.slotcar_cases.SLOTCAR_CASES` or ``case1`` ... ``case4``.
+        A name of ``nhswim.cfd.SLOTCAR_CASES`` or ``case1`` ... ``case4``.
     max_periods : int, optional
         Stop after this many stroke periods if steady swimming has not been
-        reached (default :data:`DEFAULT_MAX_PERIODS`); sets ``t_end``.
+        reached (default 100, ``nhswim.cfd.slotcar_run.DEFAULT_MAX_PERIODS``);
+        sets ``t_end``.
     t_end : float, optional
         The same limit as a time (``max_periods`` wins when both are given).
     **overrides
-        Any key of :data:`SLOTCAR_DEFAULTS`, plus the solver options ``dt``,
+        Any key of ``nhswim.cfd.slotcar_run.SLOTCAR_DEFAULTS`` (``resolution``,
+        ``coupling``, ``initial_speed``, ``force_tol``, ``speed_tol``,
+        ``steady_periods``, ``min_periods``, ``ib_width``, ``cfl``,
+        ``fin_thickness``, ``nu``), plus the solver options ``dt``,
         ``fourier``, ``cfl_max``, ``pressure_solver``; ``None`` values are ignored.
 
     Returns
@@ -374,8 +378,8 @@ def analyse_series(cfg: dict, series: pd.DataFrame) -> dict:
     Returns
     -------
     dict
-        ``case``, ``resolution``, ``swim`` (:func:`~nhswim.cfd.swimming.steady_state`),
-        ``periods`` (:func:`~nhswim.cfd.swimming.period_table`) and, once a
+        ``case``, ``resolution``, ``swim`` (:func:`~nhswim.cfd.steady_state`),
+        ``periods`` (:func:`~nhswim.cfd.period_table`) and, once a
         period is complete, ``phase`` (the last period, with ``alpha_at_mean``
         at the period's least-squares zero-AOA point), ``aoa`` (ten
         instants), ``numbers`` (``U_s`` = the last period's mean speed,
@@ -499,7 +503,7 @@ def run_table(cases, root, *, executor=None, **options) -> list[dict]:
     executor : concurrent.futures.Executor, optional
         Where to run them (e.g. a ``ProcessPoolExecutor``); serially when None.
     **options
-        Case and run options for :func:`nhswim.cfd.run.run_case`
+        Case and run options for :func:`~nhswim.cfd.run_case`
         (``resolution``, ``max_periods``...).
 
     Returns

@@ -195,11 +195,11 @@ def plot_fin_aoa(aoa: pd.DataFrame, phase: pd.DataFrame, *, L2: float,
     Parameters
     ----------
     aoa : DataFrame
-        Long table from :func:`nhswim.cfd.swimming.aoa_snapshots` (``instant``,
+        Long table from :func:`nhswim.cfd.aoa_snapshots` (``instant``,
         ``s``, ``alpha``, ``L_NH``).
     phase : DataFrame
         One period on a uniform phase grid
-        (:func:`nhswim.cfd.swimming.phase_resolved`) with ``phase``, ``L_NH``,
+        (:func:`nhswim.cfd.phase_resolved`) with ``phase``, ``L_NH``,
         ``alpha_at_mean`` (angle of attack at the period-mean zero-AOA
         point, rad) and ``L_cp``.
     L2 : float
