@@ -15,6 +15,14 @@ __all__ = [
     "ResolutionWarning",
 ]
 
+#: The ``status`` of every result the package returns from a nonlinear solve
+#: (periodic and chain orbits, continuation rows, harmonic balance, optimal
+#: gaits): one word whichever solver converged (IPOPT says ``Solve_Succeeded``,
+#: the Newton iteration ``success``); the solver is named by the result's
+#: ``solver``. A solve that does not converge raises :class:`ConvergenceError`,
+#: which keeps the solver's own status.
+CONVERGED = "converged"
+
 
 class NhswimError(RuntimeError):
     """Base class of the errors that nhswim raises on purpose."""

@@ -223,7 +223,7 @@ def test_grid_continuation_needs_one_newton_step_per_point():
 
     model = SlotCarModel(Params.table1(drag=3.0))
     df = continuation(model, "omega", np.linspace(4.0, 9.0, 20))
-    assert (df["status"] == "success").all()
+    assert (df["status"] == "converged").all() and (df["solver"] == "newton").all()
     it = df["iterations"].to_numpy()
     assert np.all(it[5:] <= 2), it
     assert it.mean() <= 2.5, it

@@ -178,7 +178,7 @@ def test_result_summary_matches_the_simulated_steady_state(full, full_run):
     assert frame["lambda"].max() <= hb.lambda_max + 1e-12
     s = hb.summary()
     assert s["harmonics"] == 6 and s["model"] == "full" and s["U_s"] == hb.U_s
-    assert hb.params == full.params and hb.status == "Solve_Succeeded"
+    assert hb.params == full.params and hb.status == "converged"
 
 
 def test_warm_starts(full, full_run):

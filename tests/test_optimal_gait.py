@@ -55,7 +55,7 @@ def test_least_cost_of_transport_at_a_given_speed(three_link):
     res = optimal_gait(
         m, vary=("a1", "a2", "phase2"), objective="cot", speed=start.mean_speed, start=start
     )
-    assert res.status == "Solve_Succeeded" and res.objective == "cot"
+    assert res.status == "converged" and res.objective == "cot"
     eff, eff0 = res.orbit.efficiency, start.efficiency
     # the speed constraint holds and the optimum is no worse than the start, a feasible point
     assert eff.mean_speed == pytest.approx(start.mean_speed, rel=1e-9)

@@ -118,6 +118,6 @@ def test_newton_falls_back_to_ipopt_from_the_cheap_guess_before_simulating(monke
     calls = []
     monkeypatch.setattr(po, "_simulation_guess", lambda *args: calls.append(1))
     orbit = periodic_orbit(model, solver="newton", verify=True)
-    assert calls == [] and orbit.status == "Solve_Succeeded"
+    assert calls == [] and orbit.status == "converged" and orbit.solver == "ipopt"
     # the orbit's start integrated over one stroke by IDAS returns to itself
     assert orbit.periodicity_error < 1e-8

@@ -25,7 +25,7 @@ def baseline():
 
 def test_orbit_matches_long_idas_integration(baseline):
     model, ref, orbit = baseline
-    assert orbit.status == "Solve_Succeeded" and orbit.residual < 1e-10
+    assert orbit.status == "converged" and orbit.residual < 1e-10
     assert orbit.defect < 1e-5
     assert orbit.U_s == pytest.approx(ref.U_s, rel=1e-7)
     amp = ref.theta_amplitude

@@ -24,7 +24,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from nhswim._errors import ConvergenceError
+from nhswim._errors import CONVERGED, ConvergenceError
 from nhswim.model._slotcar import SlotCarModel
 from nhswim.steady._arclength import ArclengthSolver, ContinuationError
 from nhswim.steady._collocation import CollocationScheme
@@ -54,6 +54,7 @@ COLUMNS = (
     "floquet_max",
     "stable",
     "status",
+    "solver",
     "iterations",
 )
 
@@ -76,6 +77,7 @@ def _row(parameter: str, value: float, orbit: PeriodicOrbit) -> dict:
         # PeriodicOrbit.stable: all multipliers inside the unit circle, when computed
         "stable": bool(orbit._floquet) and floquet_max < 1.0,
         "status": orbit.status,
+        "solver": orbit.solver,
         "iterations": orbit.iterations,
     }
 
@@ -144,8 +146,9 @@ def continuation(
         One row per point: the parameter, ``a``, ``omega``, ``U_s``,
         ``theta_amplitude``, ``theta_phase``, ``theta_c``, ``theta_s``,
         ``lambda_max``, ``mean_thrust``, ``floquet_max`` (largest Floquet
-        multiplier modulus), ``stable``, solver ``status`` and
-        ``iterations``; branch mode adds the arclength ``s`` and ``event``
+        multiplier modulus), ``stable``, ``status`` (``"converged"``), the
+        ``solver`` that converged (``"newton"``, ``"ipopt"``, ``"arclength"``) and
+        its ``iterations``; branch mode adds the arclength ``s`` and ``event``
         (``"fold"``, ``"stability change"`` or empty).
 
     Raises
@@ -278,16 +281,21 @@ def _predictions(history, value):
 def _corrected(m, prob, history, value, solver):
     """Solve at ``value`` from a polynomial prediction (:func:`_predictions`); fall back
     to the lower degrees, the last point and IPOPT."""
+    return _make_orbit(
+        m, prob, _corrected_solution(m, prob, history, value, solver), "collocation", False, 8
+    )
+
+
+def _corrected_solution(m, prob, history, value, solver) -> _Solution:
+    """The solution of :func:`_corrected` (before the orbit is built from it)."""
     pvec = parameter_vector(m.params)
     last_exc = None
     for w_guess in _predictions(history, value):
         for kind in dict.fromkeys((solver, "ipopt")):
             try:
-                sol = _solve(prob, kind, None, w_guess, pvec)
+                return _solve(prob, kind, None, w_guess, pvec)
             except ConvergenceError as exc:
                 last_exc = exc
-                continue
-            return _make_orbit(m, prob, sol, "collocation", False, 8)
     assert last_exc is not None  # there is always a guess
     raise last_exc
 
@@ -423,7 +431,7 @@ def _branch_rows(model, prob, parameter, pts, stop, direction, history, rows) ->
             return f"the branch left the valid parameter range: {exc}"
         pvec = parameter_vector(m.params)
         res = float(np.max(np.abs(prob.residual(pt.w, pvec))))
-        sol = _Solution(pt.w, "arclength", pt.iterations, math.nan, res)
+        sol = _Solution(pt.w, CONVERGED, pt.iterations, math.nan, res, None, "arclength")
         orbit = _make_orbit(m, prob, sol, "collocation", False, 8)
         row = _row(parameter, pt.mu, orbit)
         row.update(s=pt.s, event=",".join(pt.events))

@@ -37,7 +37,7 @@ import numpy as np
 import pandas as pd
 
 from nhswim._checks import finite_real, flag, integer
-from nhswim._errors import ConvergenceError
+from nhswim._errors import CONVERGED, ConvergenceError
 from nhswim.integrate._stroke import SteadyState, SteadyStateAttributes, parabolic_peak
 from nhswim.model._drag import drag_force, drag_force_numpy
 from nhswim.model._params import Params
@@ -97,7 +97,7 @@ class HarmonicBalanceResult(SteadyStateAttributes):
     solver : str
         ``"ipopt"`` or ``"newton"``.
     status : str
-        The solver's return status.
+        ``"converged"`` (the same word for every solver).
     iterations : int
         Solver iterations.
     max_residual : float
@@ -462,7 +462,7 @@ def harmonic_balance(
         hold_speed=hold_speed,
         samples=N,
         solver=solver,
-        status=status,
+        status=CONVERGED,
         iterations=iterations,
         max_residual=max_res,
         params=model.params,

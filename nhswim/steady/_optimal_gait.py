@@ -27,7 +27,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from nhswim._errors import ConvergenceError
+from nhswim._errors import CONVERGED, ConvergenceError
 from nhswim.model._chain_model import ChainModel
 from nhswim.steady._relative_orbit import (
     ChainOrbit,
@@ -57,7 +57,7 @@ class OptimalGait:
     objective : str
         ``"speed"`` or ``"cot"``.
     status : str
-        IPOPT's return status.
+        ``"converged"`` (the same word for every solver).
     iterations : int
     solve_time : float
         Wall time of the NLP solve, s.
@@ -211,14 +211,14 @@ def optimal_gait(
             "optimal gait (IPOPT)", st["return_status"], int(st["iter_count"]), residual
         )
     orbit = make_chain_orbit(
-        prob, xs[: prob.n], g_opt, st["return_status"], int(st["iter_count"]), elapsed, residual
+        prob, xs[: prob.n], g_opt, CONVERGED, int(st["iter_count"]), elapsed, residual
     )
     return OptimalGait(
         orbit=orbit,
         gait={n: float(g_opt[k]) for n, k in zip(vary, idx, strict=True)},
         start=start,
         objective=objective,
-        status=st["return_status"],
+        status=CONVERGED,
         iterations=int(st["iter_count"]),
         solve_time=elapsed,
     )

@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 
 from nhswim._checks import flag
-from nhswim._errors import ConvergenceError
+from nhswim._errors import CONVERGED, ConvergenceError
 from nhswim.integrate._simulate import simulate
 from nhswim.integrate._stroke import SteadyState, SteadyStateAttributes, parabolic_peak
 from nhswim.model._drag import drag_force_numpy
@@ -108,7 +108,8 @@ class PeriodicOrbit(SteadyStateAttributes):
         ``|X(T) - X(0)|`` (max norm) when the orbit's start is integrated
         for one stroke with IDAS: an independent check of the orbit.
     status : str
-        Solver return status.
+        ``"converged"`` (:data:`nhswim._errors.CONVERGED`, the same word for
+        every solver; an orbit that did not converge is never returned).
     iterations : int
         Solver iterations.
     solve_time : float
@@ -127,6 +128,8 @@ class PeriodicOrbit(SteadyStateAttributes):
     iterations: int
     solve_time: float
     _model: Waveforms = field(repr=False)
+    #: the solver that converged: "ipopt" (Newton-polished), "newton" or "arclength"
+    solver: str = "ipopt"
     _floquet: str | None = field(default="collocation", repr=False)
     _lazy: dict = field(default_factory=dict, repr=False)
 
@@ -222,6 +225,7 @@ class PeriodicOrbit(SteadyStateAttributes):
             residual=self.residual,
             periodicity_error=self.periodicity_error,
             status=self.status,
+            solver=self.solver,
             iterations=self.iterations,
             elements=self.problem.elements,
             degree=self.problem.scheme.degree,
@@ -379,6 +383,7 @@ class _Solution:
     elapsed: float
     residual: float
     monodromy: np.ndarray | None = None
+    solver: str = "ipopt"
 
 
 def _solve(prob: OrbitProblem, solver: str, options, w0, pvec) -> _Solution:
@@ -423,7 +428,7 @@ def _solve(prob: OrbitProblem, solver: str, options, w0, pvec) -> _Solution:
         elapsed = time.perf_counter() - t0
     if not ok or not np.isfinite(res) or res > 1e-8:
         raise ConvergenceError("periodic orbit (collocation)", status, iterations, res)
-    return _Solution(w, status, iterations, elapsed, res, mono)
+    return _Solution(w, CONVERGED, iterations, elapsed, res, mono, solver)
 
 
 def _make_orbit(model, prob, sol: _Solution, floquet, verify, harmonics) -> PeriodicOrbit:
@@ -461,6 +466,7 @@ def _make_orbit(model, prob, sol: _Solution, floquet, verify, harmonics) -> Peri
         residual=sol.residual,
         periodicity_error=per_err,
         status=sol.status,
+        solver=sol.solver,
         iterations=sol.iterations,
         solve_time=sol.elapsed,
         _model=model,

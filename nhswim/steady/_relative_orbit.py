@@ -34,7 +34,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from nhswim._errors import ConvergenceError
+from nhswim._errors import CONVERGED, ConvergenceError
 from nhswim.model._chain_model import ChainModel
 from nhswim.model._efficiency import Efficiency, stroke_efficiency
 from nhswim.steady._collocation import CollocationScheme
@@ -234,6 +234,7 @@ class ChainOrbit:
     residual : float
         Largest residual of the collocation equations.
     status : str
+        ``"converged"`` (the same word for every solver).
     iterations : int
     solve_time : float
         Wall time of the solver call, s.
@@ -366,7 +367,7 @@ def chain_orbit(
     residual = float(np.max(np.abs(np.asarray(prob.residual(w, g)))))
     if not ok or not math.isfinite(residual) or residual > 1e-8:
         raise ConvergenceError("chain orbit (collocation)", status, iters, residual)
-    return make_chain_orbit(prob, w, g, status, iters, elapsed, residual)
+    return make_chain_orbit(prob, w, g, CONVERGED, iters, elapsed, residual)
 
 
 def _guess(model: ChainModel, prob: ChainOrbitProblem, g, periods: int) -> np.ndarray:

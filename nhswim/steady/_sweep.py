@@ -16,37 +16,46 @@ import pandas as pd
 from nhswim.model._params import Params
 from nhswim.model._slotcar import SlotCarModel
 from nhswim.steady._collocation import CollocationScheme
-from nhswim.steady._continuation import _corrected, _frame, _grid_rows, continuation
+from nhswim.steady._continuation import _corrected_solution, _frame, _grid_rows
 from nhswim.steady._orbit_problem import Waveforms, orbit_problem, parameter_vector
-from nhswim.steady._periodic_orbit import PeriodicOrbit, _cold_solve, _make_orbit
+from nhswim.steady._periodic_orbit import _cold_solve, _make_orbit, _Solution
 
 __all__ = ["sweep"]
 
 
 def _sweep_branch(
-    params: dict, order, small, a: float, omegas: list[float], mesh: dict, initial=None
-):
-    """One branch of a sweep (top level, so that process pools can run it)."""
+    params: dict, order, small, a: float, omegas: list[float], mesh: dict, first: _Solution
+) -> pd.DataFrame:
+    """One branch of a sweep (top level, so that process pools can run it).
+
+    ``first`` is the solution at ``(a, omegas[0])`` that the serial sweep
+    found (predicted from the neighbouring amplitudes), so that the branch
+    takes the same solver path as in series and gives the same numbers.
+    """
     model = SlotCarModel(Params(**{**params, "a": a, "omega": omegas[0]}))
     if order is not None:
         model = model.truncated(order, small)
-    return continuation(model, "omega", omegas, initial=initial, **mesh)
+    prob = orbit_problem(
+        model, int(mesh["elements"]), CollocationScheme(int(mesh["degree"]), mesh["scheme"])
+    )
+    m = Waveforms.of(model)
+    orbit = _make_orbit(m, prob, first, "collocation", False, 8)
+    return _frame(_grid_rows(m, prob, "omega", omegas, mesh["solver"], orbit, None), "omega")
 
 
-def _first_orbits(base: Waveforms, prob, a: list[float], omega0: float, solver: str):
-    """Orbits at (a_i, omega0), each predicted from the previous amplitudes."""
-    orbits: list[PeriodicOrbit] = []
+def _first_solutions(base: Waveforms, prob, a: list[float], omega0: float, solver: str):
+    """Solutions at ``(a_i, omega0)``, each predicted from the previous amplitudes."""
+    sols: list[_Solution] = []
     history: list[tuple[float, np.ndarray]] = []
     for ai in a:
         m = Waveforms(base.equations, base.params.replace(a=ai, omega=omega0), base.kind)
         if history:
-            orbit = _corrected(m, prob, history, ai, solver)
+            sol = _corrected_solution(m, prob, history, ai, solver)
         else:
             sol = _cold_solve(m, prob, solver, None, parameter_vector(m.params))
-            orbit = _make_orbit(m, prob, sol, "collocation", False, 8)
-        orbits.append(orbit)
-        history.append((ai, orbit.w))
-    return orbits
+        sols.append(sol)
+        history.append((ai, sol.w))
+    return sols
 
 
 def sweep(
@@ -86,23 +95,27 @@ def sweep(
     if not a or not omega:
         raise ValueError("sweep: a and omega must be non-empty")
     mesh = dict(elements=elements, degree=degree, scheme=scheme, solver=solver)
+    # the first orbit of every branch is predicted from the neighbouring
+    # amplitudes' (one compiled problem, here, in series); the branches then run
+    # serially or on the executor from these same solutions, so that both take
+    # the same solver path and give the same table
+    prob = orbit_problem(model, int(elements), CollocationScheme(int(degree), scheme))
+    base = Waveforms.of(model)
+    firsts = _first_solutions(base, prob, a, omega[0], solver)
     frames = []
     if executor is None:
-        # serially, in this process: one compiled problem, light models, each
-        # branch starting from its neighbour's first orbit, one frame at the end
-        prob = orbit_problem(model, int(elements), CollocationScheme(int(degree), scheme))
-        base = Waveforms.of(model)
-        firsts = _first_orbits(base, prob, a, omega[0], solver)
         rows: list[dict] = []
-        for first in firsts:
-            rows += _grid_rows(first._model, prob, "omega", omega, solver, first, None)
+        for ai, sol in zip(a, firsts, strict=True):
+            m = Waveforms(base.equations, base.params.replace(a=ai, omega=omega[0]), base.kind)
+            first = _make_orbit(m, prob, sol, "collocation", False, 8)
+            rows += _grid_rows(m, prob, "omega", omega, solver, first, None)
             if progress is not None:
                 progress.update(len(omega))
         frames.append(_frame(rows, "omega"))
     else:
         args = [
-            (model.params.as_dict(), model._eqs.order, model._eqs.small, ai, omega, mesh)
-            for ai in a
+            (model.params.as_dict(), model._eqs.order, model._eqs.small, ai, omega, mesh, sol)
+            for ai, sol in zip(a, firsts, strict=True)
         ]
         futures = [executor.submit(_sweep_branch, *arg) for arg in args]
         for fut in futures:
