@@ -84,7 +84,7 @@ def test_help_explains_every_parameter(capsys):
 def test_periodic_json(capsys):
     assert main(["periodic", "--drag", "3", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["stable"] is True and out["status"] == "Solve_Succeeded"
+    assert out["stable"] is True and out["status"] == "converged"
     assert out["periodicity_error"] < 1e-8
     assert 0.2 < out["U_s"] < 0.4
 

@@ -77,7 +77,7 @@ def test_simulate_sleigh_and_sweep_three_link(capsys):
         ["simulate", "--swimmer", "sleigh", "--periods", "3", "--initial", "y_dot=0.45", "--json"],
     )
     assert out["head"] == "free" and out["turning_per_stroke"] > 0.1
-    rows = _json(
+    doc = _json(
         capsys,
         [
             "sweep",
@@ -94,6 +94,8 @@ def test_simulate_sleigh_and_sweep_three_link(capsys):
             "--json",
         ],
     )
+    rows = doc["rows"]
+    assert doc["units"]["rows[].mean_speed"] == "m/s" and doc["settings"]["solver"] == "ipopt"
     assert len(rows) == 2 and rows[1]["mean_speed"] > rows[0]["mean_speed"] > 0
 
 

@@ -184,7 +184,11 @@ def test_bad_run_folders(tmp_path, synthetic):
 def test_cli(synthetic, tmp_path, capsys):
     folder, _ = synthetic
     assert main(["validate", str(folder), "--json"]) == 0
-    rows = json.loads(capsys.readouterr().out)
+    doc = json.loads(capsys.readouterr().out)
+    rows = doc["rows"]
+    assert doc["units"]["rows[].U_s_cfd"] == "L/T" and doc["units"]["rows[].theta_rms"].startswith(
+        "1"
+    )
     assert len(rows) == 1 and rows[0]["case"] == "case4_t10_a02_re3"
     assert rows[0]["theta_amplitude_ratio"] == pytest.approx(1.0, abs=1e-8)
     assert main(["validate", str(folder), str(tmp_path)]) == 2

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 from nhswim.cli._types import (
     MACHINE,
@@ -18,12 +19,29 @@ from nhswim.cli._types import (
 __all__ = ["register"]
 
 
-def _print(obj, as_json: bool) -> None:
+def _print(obj, as_json: bool, args: argparse.Namespace | None = None) -> None:
     if as_json:
-        print(json.dumps(obj, indent=2, default=float))
+        from nhswim._provenance import CFD_UNITS, describe
+
+        given = {} if args is None else {
+            k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()
+            if k not in ("func", "json", "command", "cfd_command") and v is not None}
+        config = obj.get("config") if isinstance(obj.get("config"), dict) else {}
+        folder = getattr(args, "folder", None)
+        if not config and folder is not None and (Path(folder) / "config.json").is_file():
+            config = json.loads((Path(folder) / "config.json").read_text())
+        params = {k: v for k, v in config.items() if k in _PHYSICS_KEYS}
+        settings = {**{k: v for k, v in config.items() if k not in _PHYSICS_KEYS}, **given}
+        doc = describe(obj, parameters=params, settings=settings, table=CFD_UNITS)
+        print(json.dumps(doc, indent=2, default=float))
     else:
         for k, v in obj.items():
             print(f"{k}: {v}")
+
+
+#: Configuration keys that are the physics of a case (the rest are numerical settings).
+_PHYSICS_KEYS = ("case", "re", "nu", "inflow", "kick", "kc", "amplitude", "frequency",
+                 "bodies", "motion", "initial_speed", "fin_thickness", "ib_width")
 
 
 def _json(p) -> None:
@@ -87,7 +105,7 @@ def _verify_cylinder(args) -> int:
     out = cylinder_flow(re, "default" if args.resolution is None else args.resolution,
                         cycles=20 if args.cycles is None else args.cycles, t_max=args.t_max,
                         progress=sys.stderr.isatty() and not args.json)
-    _print(out, args.json)
+    _print(out, args.json, args)
     return 0
 
 
@@ -124,7 +142,7 @@ def _verify(args) -> int:
             # accuracy of the solver; it shows how the difference from the tables evolves
             out["order_u_rms_vs_ghia"] = verify.observed_orders(
                 [1 / n for n in ns], [r["u_rms_error"] for r in runs])
-    _print(out, args.json)
+    _print(out, args.json, args)
     return 0
 
 
@@ -160,7 +178,7 @@ def _run(args) -> int:
         opts["series_parquet"] = True
     res = run_case(args.case, args.folder, overwrite=args.overwrite,
                    progress=sys.stderr.isatty() and not args.json, **opts)
-    _print(res, args.json)
+    _print(res, args.json, args)
     return 0
 
 
@@ -169,7 +187,7 @@ def _resume(args) -> int:
     from nhswim.cfd.run import resume
 
     res = resume(args.folder, t_end=args.t_end, max_steps=args.max_steps)
-    _print(res, args.json)
+    _print(res, args.json, args)
     return 0
 
 
@@ -180,7 +198,7 @@ def _status(args) -> int:
     res = run_status(args.folder)
     if not args.json:
         res = {k: v for k, v in res.items() if k != "config"}
-    _print(res, args.json)
+    _print(res, args.json, args)
     return 0
 
 
@@ -192,11 +210,11 @@ def _bench(args) -> int:
         if args.baseline:
             raise ValueError("--baseline and --ib cannot be combined")
         _print(bench_ib(args.nx, args.ny, stretched=args.stretched, steps=args.steps),
-               args.json)
+               args.json, args)
         return 0
     res = bench_step(args.nx, args.ny, stretched=args.stretched, steps=args.steps,
                      baseline=args.baseline)
-    _print(res, args.json)
+    _print(res, args.json, args)
     return 0
 
 

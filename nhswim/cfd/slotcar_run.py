@@ -291,12 +291,24 @@ class SlotCarCase:
             if name in res:
                 _atomic_write(folder / f"{name}.csv",
                               res[name].to_csv(index=False, float_format="%.10g").encode())
-        summary = {k: v for k, v in res.items() if k not in ("periods", "phase", "aoa")}
-        summary["units"] = {"U_s": "L/T", "Re_L": "1", "St": "1", "theta_amplitude": "rad",
-                            "F_n_amplitude": "L^3/T^2 per unit density and depth"}
+        summary = swim_summary(self.cfg, res)
         _atomic_write(folder / "swim.json",
                       (json.dumps(summary, indent=2, default=float) + "\n").encode())
         return summary
+
+
+def swim_summary(cfg: dict, res: dict) -> dict:
+    """The ``swim.json`` document of an analysis (:func:`analyse_series`): its fields, and
+    ``units`` (in the case's ``L`` and ``T``), ``parameters`` (the Table 2 row),
+    ``settings`` (the run's configuration) and ``provenance``
+    (:func:`nhswim._provenance.describe`)."""
+    from nhswim._provenance import CFD_UNITS, describe
+
+    row = slotcar_case(cfg["case"])
+    params = {k: v for k, v in row.items() if isinstance(v, (int, float, str)) and k != "paper"}
+    params["nu"] = cfg.get("nu")
+    summary = {k: v for k, v in res.items() if k not in ("periods", "phase", "aoa")}
+    return describe(summary, parameters=params, settings=dict(cfg), table=CFD_UNITS)
 
 
 def analyse_series(cfg: dict, series: pd.DataFrame) -> dict:

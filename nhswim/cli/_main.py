@@ -108,6 +108,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         path, a size above its cap), 1 on a solver failure or an error
         while writing the results, 130 when interrupted.
     """
+    from nhswim._provenance import set_command
+
+    set_command(sys.argv[1:] if argv is None else list(argv))
     parser = build_parser()
     args = parser.parse_args(argv)
     check_caps(parser, args)

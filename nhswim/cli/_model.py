@@ -235,7 +235,7 @@ def run_simulate(args) -> int:
         initial={"v": args.v0, "theta": args.theta0},
         allow_large=bool(getattr(args, "allow_large", False)),
     )
-    summary = res.summary()
+    summary = simulate_document(res.summary(), args, model.params.as_dict())
     if args.out_dir is not None:
         _write_csv(res, args.out_dir / "simulation.csv")
         write_json(summary, args.out_dir / "summary.json")
@@ -250,6 +250,28 @@ def run_simulate(args) -> int:
     else:
         _print_summary(res, args)
     return 0
+
+
+def simulate_document(summary: dict, args, parameters: dict) -> dict:
+    """``simulate``'s summary in the documented JSON layout (:mod:`nhswim._provenance`)."""
+    from nhswim._provenance import describe
+
+    settings = {
+        "integrator": "SUNDIALS IDAS",
+        "rtol": args.rtol,
+        "atol": args.atol,
+        "steady_tol": args.steady_tol,
+        "periods": args.periods,
+        "samples_per_period": args.samples_per_period,
+        "v0": args.v0,
+        "theta0": args.theta0,
+        "initial": dict(args.initial or ()),
+        "model": args.model,
+        "swimmer": args.swimmer,
+    }
+    # the screen shows the head angle's amplitude and phase in degrees
+    return describe(summary, parameters=parameters, settings=settings,
+                    screen_deg=("theta_amplitude", "theta_phase"))  # fmt: skip
 
 
 def _write_csv(res, path: Path) -> None:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from nhswim._provenance import describe
 from nhswim.cli._model import PARAM_MAX, add_json_option, add_model_options, model_from, param_type
 from nhswim.cli._swimmer import add_swimmer_option
 from nhswim.cli._types import (
@@ -223,7 +224,9 @@ def run_periodic(args) -> int:
     if args.out is not None:
         frame = orbit.evaluate(np.linspace(0, orbit.period, 257))
         write_atomic(args.out, lambda tmp: frame.to_csv(tmp, index=False))
-    summary = orbit.summary()
+    summary = describe(
+        orbit.summary(), parameters=orbit.params.as_dict(), settings=orbit_settings(args)
+    )
     if args.json:
         json.dump(summary, sys.stdout, indent=2)
         sys.stdout.write("\n")
@@ -238,11 +241,28 @@ def run_periodic(args) -> int:
     print(f"  lambda_max   = {orbit.lambda_max:.8g} N,  mean thrust {orbit.mean_thrust:.8g} N")
     print(f"  Floquet |mu| = {mult}  ({'stable' if orbit.stable else 'UNSTABLE'})")
     print(
-        f"  {orbit.status} in {orbit.iterations} iterations, defect {orbit.defect:.1e} "
+        f"  {orbit.status} ({orbit.solver}) in {orbit.iterations} iterations, "
+        f"defect {orbit.defect:.1e} "
         f"(residual {orbit.residual:.1e}), "
         f"IDAS periodicity check {orbit.periodicity_error:.1e}"
     )
     return 0
+
+
+def orbit_settings(args, **extra) -> dict:
+    """The numerical settings of a collocation solve (``periodic``, ``sweep``)."""
+    return {
+        "method": "direct collocation, one stroke, periodic",
+        "elements": args.elements,
+        "degree": args.degree,
+        "scheme": args.scheme,
+        "solver": getattr(args, "solver", "newton"),
+        "newton_abstol": 1e-12,
+        "floquet": "collocation monodromy",
+        "model": args.model,
+        "swimmer": args.swimmer,
+        **extra,
+    }
 
 
 def run_hb(args) -> int:
@@ -256,7 +276,17 @@ def run_hb(args) -> int:
         allow_large=bool(getattr(args, "allow_large", False)),
     )
     if args.json:
-        json.dump(res.summary(), sys.stdout, indent=2, default=float)
+        settings = {
+            "method": "harmonic balance, trigonometric collocation",
+            "harmonics": res.harmonics,
+            "hold_speed": res.hold_speed,
+            "samples": res.samples,
+            "solver": res.solver,
+            "tol": 1e-12,
+            "model": args.model,
+        }
+        doc = describe(res.summary(), parameters=res.params.as_dict(), settings=settings)
+        json.dump(doc, sys.stdout, indent=2, default=float)
         sys.stdout.write("\n")
         return 0
     print(
@@ -266,7 +296,10 @@ def run_hb(args) -> int:
     print(f"  U_s          = {res.U_s:.10g} m/s")
     print(f"  theta        = {res.theta_c:.8g} cos + {res.theta_s:.8g} sin (rad)")
     print(f"  lambda_max   = {res.lambda_max:.8g} N,  mean thrust {res.mean_thrust:.8g} N")
-    print(f"  {res.status} in {res.iterations} iterations, residual {res.max_residual:.1e}")
+    print(
+        f"  {res.status} ({res.solver}) in {res.iterations} iterations, "
+        f"residual {res.max_residual:.1e}"
+    )
     return 0
 
 
@@ -322,7 +355,21 @@ def run_sweep(args) -> int:
         else:
             write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False))
     if args.json:
-        sys.stdout.write(table.to_json(orient="records", indent=1) + "\n")
+        from nhswim.steady._continuation import _PREDICTOR_DEGREE
+
+        settings = orbit_settings(
+            args,
+            solver="newton",
+            predictor_degree=_PREDICTOR_DEGREE,
+            continuation="grid in omega per amplitude",
+            jobs=args.jobs,
+            a_range=list(args.a_range),
+            omega_range=list(args.omega_range),
+        )
+        params = {k: v for k, v in model.params.as_dict().items() if k not in ("a", "omega")}
+        records = json.loads(table.to_json(orient="records"))
+        json.dump(describe(records, parameters=params, settings=settings), sys.stdout, indent=1)
+        sys.stdout.write("\n")
     elif args.out is None:
         print(
             table[["a", "omega", "U_s", "theta_amplitude", "lambda_max", "stable"]].to_string(
@@ -354,7 +401,13 @@ def run_calibrate(args) -> int:
         "params": cal.params.as_dict(),
     }
     if args.json:
-        json.dump(out, sys.stdout, indent=2)
+        settings = {
+            "method": "root of U_s(drag) - target, periodic orbit per evaluation",
+            "drag_range": list(args.drag_range),
+            "model": args.model,
+        }
+        doc = describe(out, parameters=cal.params.as_dict(), settings=settings)
+        json.dump(doc, sys.stdout, indent=2)
         sys.stdout.write("\n")
     else:
         print(

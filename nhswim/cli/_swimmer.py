@@ -75,6 +75,18 @@ def _initial(args, model) -> dict:
     return init
 
 
+def _parameters(args, model) -> dict:
+    """The swimmer and the overrides (or the slot car's parameters) of a chain run."""
+    out: dict = {"swimmer": args.swimmer, "kind": model.kind}
+    out.update({k: getattr(args, k) for k in _OVERRIDES if getattr(args, k, None) is not None})
+    out["gait"] = dict(zip(model.gait_names, map(float, model.gait), strict=True))
+    if args.swimmer == "slotcar":
+        from nhswim.cli._model import _params_from
+
+        out.update(_params_from(args).as_dict())
+    return out
+
+
 def write_json(obj, path) -> None:
     """Write ``obj`` as indented JSON to ``path`` (atomically)."""
     write_atomic(path, lambda tmp: tmp.write_text(json.dumps(obj, indent=2) + "\n"))
@@ -107,7 +119,9 @@ def run_simulate(args) -> int:
         steady_tol=args.steady_tol,
         initial=_initial(args, model),
     )
-    summary = res.summary()
+    from nhswim.cli._model import simulate_document
+
+    summary = simulate_document(res.summary(), args, _parameters(args, model))
     for path in (args.out, args.out_dir and args.out_dir / "simulation.csv"):
         if path:
             write_atomic(path, lambda tmp: res.frame.to_csv(tmp, index=False, float_format="%.17g"))
@@ -143,7 +157,12 @@ def run_periodic(args) -> int:
         scheme=args.scheme,
         solver="ipopt" if args.solver == "ipopt" else "newton",
     )
-    summary = orbit.summary()
+    from nhswim._provenance import describe
+    from nhswim.cli._steady import orbit_settings
+
+    summary = describe(
+        orbit.summary(), parameters=_parameters(args, model), settings=orbit_settings(args)
+    )
     if args.out is not None:
         write_atomic(args.out, lambda tmp: orbit.nodes().to_csv(tmp, index=False))
     if args.json:
@@ -204,7 +223,20 @@ def run_sweep(args, a: np.ndarray, omega: np.ndarray) -> int:
     if args.out is not None:
         write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False))
     if args.json:
-        sys.stdout.write(table.to_json(orient="records", indent=1) + "\n")
+        from nhswim._provenance import describe
+        from nhswim.cli._steady import orbit_settings
+
+        settings = orbit_settings(
+            args,
+            solver="ipopt",
+            continuation="grid in omega per amplitude, warm-started from the previous point",
+            a_range=list(args.a_range),
+            omega_range=list(args.omega_range),
+        )
+        records = json.loads(table.to_json(orient="records"))
+        doc = describe(records, parameters=_parameters(args, model), settings=settings)
+        json.dump(doc, sys.stdout, indent=1)
+        sys.stdout.write("\n")
     elif args.out is None:
         print(table.to_string(index=False))
     else:

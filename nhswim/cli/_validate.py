@@ -54,7 +54,12 @@ def _run(args: argparse.Namespace) -> int:
             }
             for r in table.to_dict(orient="records")
         ]
-        print(json.dumps(records, indent=2, default=_plain))
+        from nhswim._provenance import VALIDATION_UNITS, describe
+
+        settings = {"sensitivity": args.sensitivity, "speed": args.speed,
+                    "rundirs": [str(d) for d in args.rundirs]}  # fmt: skip
+        doc = describe(records, settings=settings, table=VALIDATION_UNITS)
+        print(json.dumps(doc, indent=2, default=_plain))
     else:
         cols = [
             "case", "resolution", "steady", "variant", "U_s_cfd", "calibration_error",

@@ -189,6 +189,12 @@ def test_cli_verify_json_orders(capsys):
     assert res["n"] == [16, 32]
     assert 1.8 <= res["order_u"][0] <= 2.2
     assert res["errors"][1]["err_u"] < res["errors"][0]["err_u"]
+    # self-describing: velocity errors in L/T, pressure in L^2/T^2 (unit density), orders pure
+    u = res["units"]
+    assert u["errors[].err_u"] == "L/T" and u["errors[].err_p"] == "L^2/T^2"
+    assert u["errors[].h"] == "L" and u["errors[].dt"] == "T" and u["order_u"] == "1"
+    assert res["settings"]["n"] == [16, 32] and res["provenance"]["command"][:3] == [
+        "nhswim", "cfd", "verify"]
 
 
 def test_cli_bench_json(capsys):
@@ -198,6 +204,8 @@ def test_cli_bench_json(capsys):
     res = json.loads(out.out)
     assert res["cells"] == 96 * 48 and res["ns_per_cell_step"] > 0
     assert res["pressure_solver"] == "dct2"
+    assert res["units"]["total"] == "s" and res["units"]["ns_per_cell_step"] == "ns"
+    assert "casadi" in res["provenance"] and res["settings"]["steps"] == 2
 
 
 def test_cli_run_status_resume(tmp_path, capsys):
@@ -206,9 +214,15 @@ def test_cli_run_status_resume(tmp_path, capsys):
                      "--max-steps", "3"], capsys)
     assert code == 0
     code, out = _main(["cfd", "status", f, "--json"], capsys)
-    assert code == 0 and json.loads(out.out)["state"] == "stopped"
+    st = json.loads(out.out)
+    assert code == 0 and st["state"] == "stopped"
+    assert st["units"]["t"] == "T" and st["units"]["config.nu"] == "L^2/T"
     code, out = _main(["cfd", "resume", f, "--json"], capsys)
-    assert code == 0 and json.loads(out.out)["state"] == "finished"
+    res = json.loads(out.out)
+    assert code == 0 and res["state"] == "finished"
+    # the run's configuration, split into physics and numerical settings
+    assert res["parameters"]["case"] == "taylor-green-box" and res["settings"]["n"] == 16
+    assert res["units"]["t"] == "T" and res["provenance"]["schema"] == "nhswim-output/1"
 
 
 def test_cli_bad_options_exit_2(capsys, tmp_path):

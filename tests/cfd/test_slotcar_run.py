@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -90,6 +91,12 @@ def test_cli_runs_a_table2_case_and_reports_swim_numbers(tmp_path, capsys):
     assert code == 0 and set(nums) >= {"U_s", "Re_L", "St", "St_fixed_Am"}
     # a = 0.3: the stated definition and the fixed-excursion convention differ by sin ratio
     assert nums["St"] / nums["St_fixed_Am"] == pytest.approx(math.sin(0.3) / math.sin(0.2))
+    # swim.json describes itself: speeds in L/T, angles in rad, the Table 2 row, versions
+    swim = json.loads((tmp_path / "run" / "swim.json").read_text())
+    assert swim["units"]["numbers.U_s"] == "L/T" and swim["units"]["numbers.St"] == "1"
+    assert swim["units"]["numbers.theta_amplitude"] == "rad"
+    assert swim["parameters"]["amplitude"] == pytest.approx(0.3)
+    assert swim["settings"]["resolution"] == "C0" and swim["provenance"]["nhswim"]
     for bad in (["--resolution", "R9"], ["--re", "100"], ["--max-periods", "0"],
                 ["--initial-speed", "-1"]):
         code, _, err, _ = _cli(["cfd", "run", "case4", str(tmp_path / "x"), *bad], capsys)
