@@ -193,8 +193,7 @@ def test_cli_verify_json_orders(capsys):
     u = res["units"]
     assert u["errors[].err_u"] == "L/T" and u["errors[].err_p"] == "L^2/T^2"
     assert u["errors[].h"] == "L" and u["errors[].dt"] == "T" and u["order_u"] == "1"
-    assert res["settings"]["n"] == [16, 32] and res["provenance"]["command"][:3] == [
-        "nhswim", "cfd", "verify"]
+    assert res["settings"]["n"] == [16, 32] and res["provenance"]["created"].endswith("+00:00")
 
 
 def test_cli_bench_json(capsys):
