@@ -64,7 +64,7 @@ UNITS: dict[str, str] = {
     # settings
     "rtol": "1", "atol": "absolute, in each state's unit (m/s, rad)", "v0": "m/s",
     "theta0": _ANGLE, "samples_per_period": "1", "tol": "mixed (the residuals' units)",
-    "predictor_degree": "1", "jobs": "1", "drag_range": "N (m/s)^-1.5",
+    "predictor_degree": "1", "jobs": "1", "drag_range": "N (m/s)^-1.5", "newton_abstol": _MIXED,
 }  # fmt: skip
 
 #: Units of the model-against-CFD comparison (``nhswim validate``): the CFD's
@@ -72,7 +72,7 @@ UNITS: dict[str, str] = {
 VALIDATION_UNITS: dict[str, str] = {
     "T": "T", "a": _ANGLE, "nu": "L^2/T", "fin_chord": "L", "fin_position": "L",
     "centre_of_pressure": "L", "U_s_cfd": "L/T", "U_s_model": "L/T",
-    "calibration_error": "1", "drag": "model drag coefficient in CFD units",
+    "calibration_error": "1", "drag": "N (m/s)^-1.5 in CFD units (L, T, unit density)",
     "periods_run": "1", "theta_amplitude_ratio": "1", "theta_phase_difference": _ANGLE,
     "theta_rms": "1 (over the CFD amplitude)", "F_n_amplitude_ratio": "1",
     "F_n_phase_difference": _ANGLE, "F_n_rms": "1 (over the CFD amplitude)",
@@ -91,6 +91,10 @@ CFD_UNITS: dict[str, str] = {
     "err_u": "L/T", "err_v": "L/T", "err_l2": "L/T", "err_p": "L^2/T^2",
     "max_divergence": "1/T", "order_u": "1", "order_l2": "1", "order_p": "1",
     "periods_run": "1", "steady_from_period": "1",
+    # cfd verify cylinder: forces over rho U^2 D / 2, lengths over D, times over D/U
+    "cd": "1", "cd_mean": "1", "cd_range": "1", "cl_amplitude": "1", "strouhal": "1",
+    "recirculation_length": "1 (over D)", "blockage": "1", "ncells": "1", "steps": "1",
+    "cells_per_diameter": "1", "wall_time_s": "s", "cpu_time_s": "s",
     # cfd bench: wall times of the step's parts
     "nx": "1", "ny": "1", "cells": "1", "convection_diffusion": "s", "helmholtz": "s",
     "poisson": "s", "rest": "s", "total": "s", "wall": "s", "setup_s": "s",
