@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 
 from nhswim._checks import flag
-from nhswim._errors import ConvergenceError
+from nhswim._errors import CONVERGED, ConvergenceError
 from nhswim.integrate._simulate import simulate
 from nhswim.integrate._stroke import SteadyState, SteadyStateAttributes, parabolic_peak
 from nhswim.model._drag import drag_force_numpy
@@ -108,7 +108,8 @@ class PeriodicOrbit(SteadyStateAttributes):
         ``|X(T) - X(0)|`` (max norm) when the orbit's start is integrated
         for one stroke with IDAS: an independent check of the orbit.
     status : str
-        Solver return status.
+        ``"converged"`` (:data:`nhswim._errors.CONVERGED`, the same word for
+        every solver; an orbit that did not converge is never returned).
     iterations : int
         Solver iterations.
     solve_time : float
@@ -152,6 +153,8 @@ class PeriodicOrbit(SteadyStateAttributes):
     status: str
     iterations: int
     solve_time: float
+    #: the solver that converged: "ipopt" (Newton-polished), "newton" or "arclength"
+    solver: str = "ipopt"
     # set by the solver after construction (init=False: not constructor arguments)
     _model: Waveforms = field(init=False, repr=False)
     _floquet: str | None = field(init=False, default="collocation", repr=False)
@@ -249,6 +252,7 @@ class PeriodicOrbit(SteadyStateAttributes):
             residual=self.residual,
             periodicity_error=self.periodicity_error,
             status=self.status,
+            solver=self.solver,
             iterations=self.iterations,
             elements=self.problem.elements,
             degree=self.problem.scheme.degree,
@@ -431,6 +435,7 @@ class _Solution:
     elapsed: float
     residual: float
     monodromy: np.ndarray | None = None
+    solver: str = "ipopt"
 
 
 def _solve(prob: OrbitProblem, solver: str, options, w0, pvec) -> _Solution:
@@ -475,7 +480,7 @@ def _solve(prob: OrbitProblem, solver: str, options, w0, pvec) -> _Solution:
         elapsed = time.perf_counter() - t0
     if not ok or not np.isfinite(res) or res > 1e-8:
         raise ConvergenceError("periodic orbit (collocation)", status, iterations, res)
-    return _Solution(w, status, iterations, elapsed, res, mono)
+    return _Solution(w, CONVERGED, iterations, elapsed, res, mono, solver)
 
 
 def _make_orbit(model, prob, sol: _Solution, floquet, verify, harmonics) -> PeriodicOrbit:
@@ -513,6 +518,7 @@ def _make_orbit(model, prob, sol: _Solution, floquet, verify, harmonics) -> Peri
         residual=sol.residual,
         periodicity_error=per_err,
         status=sol.status,
+        solver=sol.solver,
         iterations=sol.iterations,
         solve_time=sol.elapsed,
     )
