@@ -313,7 +313,25 @@ class SlotCarModel:
                     f"fin_position = {fin_position!r} is out of range: l1 cos(a) + "
                     f"2 fin_position l2 vanishes on the stroke"
                 )
-        self._eqs = _equations
+        self._setup(params, _equations)
+
+    @classmethod
+    def _from_equations(cls, params: Params, equations: SlotCarEquations) -> SlotCarModel:
+        """A model of ``params`` on equations derived elsewhere (e.g. a truncation).
+
+        The private constructor behind :meth:`truncated`; the keyword
+        ``_equations`` of the constructor does the same and is kept only for
+        its remaining callers.
+        """
+        if not isinstance(params, Params):
+            raise TypeError(f"params must be a nhswim.Params, got {type(params).__name__}")
+        model = cls.__new__(cls)
+        model.params = params
+        model._setup(params, equations)
+        return model
+
+    def _setup(self, params: Params, equations: SlotCarEquations) -> None:
+        self._eqs = equations
         check_model_scales(params)
         self._build()
 
@@ -356,9 +374,9 @@ class SlotCarModel:
         """
         if self.order is not None:
             raise ValueError("truncated: this model is already truncated; truncate the full model")
-        return SlotCarModel(
+        return SlotCarModel._from_equations(
             self.params,
-            _equations=_truncated_equations(order, _canonical_names(small), self.fin_position),
+            _truncated_equations(order, _canonical_names(small), self.fin_position),
         )
 
     def equations(self) -> SlotCarEquations:
