@@ -82,6 +82,33 @@ class ChainEquations:
         every free coordinate), ``fin_force`` (each fin's force, x and y, N).
     order : int or None
         Truncation order (``None``: full equations).
+
+    See Also
+    --------
+    nhswim.model.chain_equations : Derives them.
+    nhswim.model.ChainModel : Compiles them into functions of state, time and gait.
+    nhswim.model.ConstrainedEquations : The builder's output inside.
+    nhswim.SlotCarEquations : The two-body slot car's own equations.
+
+    Examples
+    --------
+    The slot car as a chain: with the head at rest and the tail swinging
+    through ``phi1 = 0`` at ``phi1_dot``, the fin turns the head at
+    ``-l2 phi1_dot / (l1 + l2)``, a third of ``phi1_dot`` here (``l2 =
+    0.1665 m``, ``l1 + l2 = 0.5 m``):
+
+    >>> import casadi as ca
+    >>> from nhswim import Params
+    >>> from nhswim.model import chain_equations, slot_car_spec
+    >>> eqs = chain_equations(slot_car_spec(Params.table1()))
+    >>> eqs.state_names, eqs.driven_names, eqs.fin_names
+    (('x', 'theta', 'x_dot'), ('phi1',), ('fin',))
+    >>> rates = ca.Function("rates", [eqs.state, eqs.driven], [eqs.expressions["rate"]])
+    >>> theta_dot = float(rates([0, 0, 0], [0, 1.0, 0])[1])  # phi1 = 0, phi1_dot = 1 rad/s
+    >>> round(theta_dot, 6)
+    -0.333
+    >>> eqs.truncated(3).order
+    3
     """
 
     spec: ChainSpec
@@ -243,6 +270,37 @@ def chain_equations(spec: ChainSpec) -> ChainEquations:
     -------
     ChainEquations
         Cached per spec.
+
+    Raises
+    ------
+    ValueError
+        When the fins leave no degree of freedom, a slot head is massless,
+        or no choice of dependent coordinates keeps the fin constraints
+        regular.
+
+    See Also
+    --------
+    nhswim.model.ChainEquations : What it returns.
+    nhswim.model.ChainModel : The numeric model built on it.
+    nhswim.model.ChainSpec : Its input.
+    nhswim.slot_car_equations : The same for the two-body slot car, symbolic
+        in the parameters.
+
+    Examples
+    --------
+    The Chaplygin sleigh (2 kg, ``J = 0.3 kg m^2``, knife edge 0.3 m
+    behind the centre) moving at ``(1, 0.5) m/s`` with heading 0 must
+    turn at ``0.5 / 0.3 rad/s``; its kinetic energy is then
+    ``m |v|^2 / 2 + J thetadot^2 / 2 = 1.25 + 0.416667 J``:
+
+    >>> import casadi as ca
+    >>> from nhswim.model import chain_equations, load_swimmer
+    >>> eqs = chain_equations(load_swimmer("sleigh"))
+    >>> eqs.state_names, eqs.equations.dependent
+    (('x', 'y', 'theta', 'x_dot', 'y_dot'), ('theta',))
+    >>> energy = ca.Function("T", [eqs.state], [eqs.expressions["T"]])
+    >>> round(float(energy([0, 0, 0, 1.0, 0.5])), 6)
+    1.666667
     """
     n = len(spec.links)
     free = ["x"] + (["y"] if spec.head == "free" else []) + ["theta"]

@@ -69,14 +69,28 @@ class ChainModel:
     state_names : tuple of str
         The state entries (free coordinates, then independent velocities).
 
+    See Also
+    --------
+    nhswim.model.ChainSpec : The swimmer it models.
+    nhswim.model.chain_equations : The symbolic equations it compiles.
+    nhswim.integrate.simulate_chain : Integrates it in time.
+    nhswim.steady.chain_orbit : Its steady stroke.
+    nhswim.steady.optimal_gait : The gait of highest speed or least cost of transport.
+    nhswim.SlotCarModel : The dedicated two-body model.
+
     Examples
     --------
+    The slot car as a chain turns its head as :class:`nhswim.SlotCarModel`
+    does (``-l2 a omega / (l1 + l2)`` at ``t = 0``):
+
     >>> from nhswim import Params, SlotCarModel
     >>> from nhswim.model import ChainModel, slot_car_spec
     >>> chain = ChainModel(slot_car_spec(Params.table1()))
     >>> chain.state_names
     ('x', 'theta', 'x_dot')
     >>> float(chain.rate([0, 0, 0], 0.0)[1])  # head turning rate at rest
+    -0.41846...
+    >>> float(SlotCarModel(Params.table1()).g(0.0, 0.0, 0.0))
     -0.41846...
     """
 

@@ -52,6 +52,31 @@ class Link:
         Moment of inertia about the centre, kg m^2 (>= 0).
     name : str
         Label (``"link<k>"`` when empty).
+
+    Raises
+    ------
+    ValueError
+        On a length <= 0, a negative mass or inertia, or a value that is
+        not a finite real number.
+
+    See Also
+    --------
+    nhswim.model.ChainSpec : A chain of links.
+    nhswim.model.Joint : The pin between two links.
+
+    Examples
+    --------
+    A uniform rod 0.5 m long of 2 kg has ``J = m L^2 / 12`` about its
+    centre:
+
+    >>> from nhswim.model import Link
+    >>> rod = Link(0.5, mass=2.0, inertia=2.0 * 0.5**2 / 12, name="tail")
+    >>> rod.length, round(rod.inertia, 6)
+    (0.5, 0.041667)
+    >>> Link(-1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: length = -1.0 is out of range: must be > 0
     """
 
     length: float
@@ -87,6 +112,33 @@ class Joint:
         Passive joints: damping constant, N m s/rad (>= 0).
     rest_angle : float
         Passive joints: angle at which the spring is relaxed, rad.
+
+    See Also
+    --------
+    nhswim.model.ChainSpec : Takes one joint per pin.
+    nhswim.model.Link : The links it connects.
+    nhswim.steady.optimal_gait : Optimises the harmonic joints' parameters.
+
+    Examples
+    --------
+    Two driven joints, the second lagging by 0.5 rad; a quarter stroke
+    after ``t = 0`` their angles are ``0.2 sin(pi/2) = 0.2`` and
+    ``0.2 sin(pi/2 - 0.5) = 0.2 cos(0.5) = 0.175517`` rad:
+
+    >>> import numpy as np
+    >>> from nhswim.model import ChainModel, ChainSpec, Fin, Joint, Link, LinkDrag
+    >>> first, second = Joint("driven", 0.2), Joint("driven", 0.2, phase=-0.5)
+    >>> first.driven, second.harmonic, Joint("passive", stiffness=2.0).driven
+    (True, True, False)
+    >>> spec = ChainSpec(
+    ...     links=(Link(0.667, 5.0, 1.25), Link(0.1665), Link(0.1665)),
+    ...     joints=(first, second),
+    ...     fins=(Fin(2),),
+    ...     drags=(LinkDrag(0, 1.0, 1.5, "x"),),
+    ... )
+    >>> out = ChainModel(spec).outputs(np.zeros((3, 1)), [0.25])
+    >>> np.round(out["phi_driven"].ravel(), 6)
+    array([0.2     , 0.175517])
     """
 
     kind: str = "driven"
@@ -138,6 +190,28 @@ class Fin:
         front end; ``|offset| <= length / 2``).
     name : str
         Label; the constraint force is reported as ``lambda_<name>``.
+
+    See Also
+    --------
+    nhswim.model.ChainSpec : Takes the fins.
+    nhswim.Mechanism : Its ``knife_edge`` method writes the constraint.
+
+    Examples
+    --------
+    A Chaplygin sleigh: a free body with a knife edge ``c = 0.3 m`` behind
+    its centre. The edge cannot slip sideways, so a sideways velocity
+    ``w`` of the centre turns the body at ``w / c``; with
+    ``w = 0.5 m/s``, ``5/3 rad/s``:
+
+    >>> from nhswim.model import ChainModel, ChainSpec, Fin, Link
+    >>> sleigh = ChainSpec(
+    ...     links=(Link(1.0, 2.0, 0.3),), fins=(Fin(0, offset=-0.3),), head="free"
+    ... )
+    >>> model = ChainModel(sleigh)
+    >>> model.state_names
+    ('x', 'y', 'theta', 'x_dot', 'y_dot')
+    >>> round(float(model.rate([0, 0, 0, 1.0, 0.5], 0.0)[2]), 6)
+    1.666667
     """
 
     link: int
@@ -173,6 +247,27 @@ class LinkDrag:
         Linear resistance across the link, N s/m (>= 0).
     rotational : float
         Linear resistance to the link's rotation, N m s/rad (>= 0).
+
+    See Also
+    --------
+    nhswim.model.ChainSpec : Takes the drag laws.
+    nhswim.model.drag_force : The 3/2-power law as a CasADi expression.
+    nhswim.blasius_drag_coefficient : ``coefficient`` from the fluid.
+
+    Examples
+    --------
+    The slot car's head drag, ``b = 1 N (m/s)^-1.5`` along the slot: at
+    ``0.5 m/s`` it dissipates ``b 0.5^2.5 = 0.176777 W``:
+
+    >>> import numpy as np
+    >>> from nhswim import Params
+    >>> from nhswim.model import ChainModel, slot_car_spec
+    >>> spec = slot_car_spec(Params.table1())
+    >>> spec.drags[0]
+    LinkDrag(link=0, coefficient=1.0, exponent=1.5, direction='x', normal=0.0, rotational=0.0)
+    >>> out = ChainModel(spec).outputs(np.array([[0.0], [0.0], [0.5]]), [0.0])
+    >>> round(float(out["P_drag"][0, 0]), 6)
+    -0.176777
     """
 
     link: int = 0
@@ -219,6 +314,39 @@ class ChainSpec:
     dependent : sequence of str, optional
         The coordinates whose velocities the fins fix (one per fin); chosen
         automatically when omitted (see :func:`nhswim.model.chain_equations`).
+
+    Raises
+    ------
+    ValueError
+        On a field out of range: no links or fins, a joint count other
+        than ``len(links) - 1``, a fin or drag on a link that does not
+        exist, a fin off its link, duplicate fin names.
+
+    See Also
+    --------
+    nhswim.model.Link, nhswim.model.Joint, nhswim.model.Fin, nhswim.model.LinkDrag
+    nhswim.model.slot_car_spec : The paper's slot car as a spec.
+    nhswim.model.load_swimmer : Built-in specs and TOML files.
+    nhswim.model.ChainModel : The numeric model of a spec.
+
+    Examples
+    --------
+    A three-link slot swimmer, 1 m long, with the head's mass only:
+
+    >>> from nhswim.model import ChainSpec, Fin, Joint, Link, LinkDrag
+    >>> spec = ChainSpec(
+    ...     links=(Link(0.667, 5.0, 1.25), Link(0.1665), Link(0.1665)),
+    ...     joints=(Joint("driven", 0.2), Joint("driven", 0.2, phase=-0.5)),
+    ...     fins=(Fin(2),),
+    ...     drags=(LinkDrag(0, 1.0, 1.5, "x"),),
+    ... )
+    >>> round(spec.length, 6), spec.mass, spec.period, spec.fins[0].name
+    (1.0, 5.0, 1.0, 'fin')
+
+    Doubling the frequency halves the period:
+
+    >>> round(spec.with_gait(omega=4 * 3.141592653589793).period, 6)
+    0.5
     """
 
     links: Sequence[Link]
@@ -335,6 +463,29 @@ def slot_car_spec(params) -> ChainSpec:
     ----------
     params : Params
         Slot-car parameters (half lengths ``l1``, ``l2``; drag along the slot).
+
+    Returns
+    -------
+    ChainSpec
+        Links of lengths ``2 l1`` and ``2 l2``, the joint driven with
+        amplitude ``a`` at ``omega``, the fin at the tail's centre, the drag
+        ``drag |v|^1.5`` along the slot on the head.
+
+    See Also
+    --------
+    nhswim.model.ChainModel : Integrates and solves the spec.
+    nhswim.SlotCarModel : The dedicated two-body model it reproduces.
+    nhswim.Params : Its input.
+
+    Examples
+    --------
+    >>> from nhswim import Params
+    >>> from nhswim.model import slot_car_spec
+    >>> spec = slot_car_spec(Params.table1())
+    >>> [link.length for link in spec.links], spec.head, spec.fins[0].link
+    ([0.667, 0.333], 'slot', 1)
+    >>> spec.joints[0].amplitude, round(spec.length, 6)
+    (0.2, 1.0)
     """
     p = params
     return ChainSpec(

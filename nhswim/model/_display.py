@@ -80,6 +80,34 @@ def to_sympy(expr: ca.SX):
     Returns
     -------
     sympy.Expr
+        The same expression; each CasADi symbol becomes a real SymPy symbol
+        of the same name.
+
+    Raises
+    ------
+    ValueError
+        When ``expr`` is not a scalar.
+    ImportError
+        When SymPy is not installed.
+
+    See Also
+    --------
+    nhswim.model.format_equations : Prints the slot-car equations with it.
+
+    Examples
+    --------
+    CasADi keeps ``(x^2 - 1) / (x - 1)`` as it is; SymPy cancels it to
+    ``x + 1``:
+
+    >>> import casadi as ca
+    >>> import sympy
+    >>> from nhswim.model import to_sympy
+    >>> x = ca.SX.sym("x")
+    >>> e = to_sympy((x**2 - 1) / (x - 1))
+    >>> e, sympy.cancel(e)
+    ((x**2 - 1)/(x - 1), x + 1)
+    >>> to_sympy(2.0 * x * ca.sqrt(ca.fabs(x)))  # the 3/2-power drag law
+    2*x*sqrt(Abs(x))
     """
     sp = _import_sympy()
     expr = ca.SX(expr)
@@ -175,6 +203,37 @@ def format_equations(eqs, style: str = "text", simplify: bool = True) -> str:
     Returns
     -------
     str
+        One line per equation (``vdot``, ``thetadot``, ``lambda``).
+
+    Raises
+    ------
+    ValueError
+        On an unknown ``style``.
+    ImportError
+        For ``style="latex"`` without SymPy.
+
+    See Also
+    --------
+    nhswim.model.to_sympy : The conversion to SymPy.
+    nhswim.SlotCarEquations : ``str()`` and ``latex()`` call this.
+    nhswim.SlotCarModel : ``equations()`` gives the equations to print.
+
+    Examples
+    --------
+    The linear truncation of the head's turning rate,
+    ``-(v sin(theta + phi) + l2 phi_dot) / (l1 cos(phi) + l2)`` to first
+    order in the angles and rates, and of the forward acceleration
+    (drag only). Printed as derived here: simplifying (the default) takes
+    from a fraction of a second for these to most of a minute for the full
+    equations.
+
+    >>> from nhswim import Params, SlotCarModel
+    >>> from nhswim.model import format_equations
+    >>> eqs = SlotCarModel(Params.table1()).equations().truncated(1)
+    >>> for line in format_equations(eqs, simplify=False).splitlines()[:2]:
+    ...     print(line)
+    vdot = -D/m1
+    thetadot = -(l2*phi_dot + v*(phi + theta))/(l1 + l2)
     """
     if style not in ("text", "latex"):
         raise ValueError(f"style = {style!r}: allowed values are 'text' and 'latex'")

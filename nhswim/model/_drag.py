@@ -32,6 +32,28 @@ def drag_force(v, b):
     casadi.SX or casadi.MX
         ``b |v|^(3/2) sign(v)``: positive for forward motion; it acts against
         the motion. Its derivative is exact, also at ``v = 0``.
+
+    See Also
+    --------
+    nhswim.blasius_drag_coefficient : ``b`` from the fluid and the fin.
+    nhswim.model.LinkDrag : Drag laws of a chain swimmer.
+    nhswim.calibrate_drag : ``b`` fitted to a measured speed.
+
+    Examples
+    --------
+    At 0.25 m/s with ``b = 2 N (m/s)^-1.5`` the drag is
+    ``2 * 0.25^1.5 = 0.25 N``; its slope ``(3/2) b sqrt(|v|)`` is
+    ``1.5 N s/m`` there and zero (not NaN) at rest:
+
+    >>> import casadi as ca
+    >>> from nhswim.model import drag_force
+    >>> v = ca.SX.sym("v")
+    >>> D = drag_force(v, 2.0)
+    >>> f = ca.Function("f", [v], [D, ca.jacobian(D, v)])
+    >>> [float(x) for x in f(0.25)], [float(x) for x in f(0.0)]
+    ([0.25, 1.5], [0.0, 0.0])
+    >>> float(f(-0.25)[0])  # against the motion either way
+    -0.25
     """
     return b * ca.if_else(v != 0, v * ca.sqrt(ca.fabs(v)), 0)
 

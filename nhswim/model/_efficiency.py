@@ -58,6 +58,27 @@ class Efficiency:
         Largest ``|lambda|`` of each fin over the stroke, N.
     max_torque : tuple of float
         Largest ``|tau|`` of each driven joint over the stroke, N m.
+
+    See Also
+    --------
+    nhswim.model.stroke_efficiency : Computes it from samples of a stroke.
+    nhswim.steady.ChainOrbit : A steady stroke, with its efficiency.
+    nhswim.integrate.ChainSimulationResult : A run, with its last stroke's efficiency.
+
+    Examples
+    --------
+    A stroke that goes nowhere has no cost of transport; in JSON it is
+    ``null``:
+
+    >>> from nhswim.model import stroke_efficiency
+    >>> eff = stroke_efficiency(
+    ...     [0.5, 0.5], speed=0.0, thrust=[1.0, -1.0], power_in=[2.0, 0.0],
+    ...     drag_power=[-1.0, -1.0], fin_forces=[[3.0, -4.0]], torques=[[0.5, 1.5]],
+    ... )
+    >>> eff.mean_input_power, eff.max_fin_force, eff.max_torque
+    (1.0, (4.0,), (1.5,))
+    >>> eff.as_dict()["cost_of_transport"] is None
+    True
     """
 
     mean_speed: float
@@ -100,6 +121,39 @@ def stroke_efficiency(
     fin_forces, torques : array_like
         Samples of the fin forces (``n_fins x m``, N) and of the driven-joint
         torques (``n_driven x m``, N m).
+
+    Returns
+    -------
+    Efficiency
+        The stroke means and maxima.
+
+    See Also
+    --------
+    nhswim.model.Efficiency : What it returns.
+    nhswim.steady.chain_orbit : Evaluates it on a steady stroke.
+    nhswim.integrate.simulate_chain : Evaluates it on the last stroke of a run.
+
+    Examples
+    --------
+    A constant thrust of 2 N at 0.5 m/s against the input power
+    ``P(t) = 1 + 2 sin(t)`` W, sampled evenly over a stroke: the useful
+    power equals the mean input power (``eta = 1``), the cost of transport
+    is ``1 W / 0.5 m/s = 2 J/m``, and the mean positive power is
+    ``2/3 + sqrt(3)/pi = 1.217996 W``:
+
+    >>> import numpy as np
+    >>> from nhswim.model import stroke_efficiency
+    >>> m = 2000
+    >>> t = 2 * np.pi * np.arange(m) / m
+    >>> P = 1 + 2 * np.sin(t)
+    >>> eff = stroke_efficiency(
+    ...     np.full(m, 1 / m), speed=0.5, thrust=np.full(m, 2.0), power_in=P,
+    ...     drag_power=-P, fin_forces=[3 * np.cos(t)], torques=[np.sin(t)],
+    ... )
+    >>> round(eff.froude_efficiency, 6), round(eff.cost_of_transport, 6)
+    (1.0, 2.0)
+    >>> round(eff.mean_positive_power, 6), round(2 / 3 + 3**0.5 / np.pi, 6)
+    (1.217996, 1.217996)
     """
     w = np.asarray(weights, float)
     P = np.asarray(power_in, float)

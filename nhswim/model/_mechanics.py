@@ -66,6 +66,27 @@ class RigidBody:
         Centre of mass ``(x, y)``, m, as an expression of the coordinates.
     angle : casadi.SX
         Absolute angle, rad, as an expression of the coordinates.
+
+    See Also
+    --------
+    nhswim.Mechanism : Its ``derive`` method takes the bodies.
+    nhswim.Load : A force or moment on a body.
+
+    Examples
+    --------
+    A simple pendulum, a point mass on a massless rod of length
+    ``l = 0.5 m`` under gravity: ``theta_ddot = -(g / l) sin(theta)``.
+
+    >>> import math
+    >>> import casadi as ca
+    >>> from nhswim import Mechanism, RigidBody
+    >>> mech = Mechanism(["theta"])
+    >>> theta, l, g = mech["theta"], 0.5, 9.81
+    >>> bob = RigidBody("bob", 1.0, 0.0, ca.vertcat(l * ca.sin(theta), -l * ca.cos(theta)), theta)
+    >>> eq = mech.derive([bob], potential=1.0 * g * bob.position[1])
+    >>> acc = ca.Function("acc", [mech.q, mech.qdot], [eq.accelerations])
+    >>> round(float(acc(0.3, 0.0)), 6), round(-g / l * math.sin(0.3), 6)
+    (-5.798106, -5.798106)
     """
 
     name: str
@@ -92,6 +113,32 @@ class Load:
         Moment, N m (counter-clockwise positive).
     angle : casadi.SX, optional
         Absolute angle of the loaded body (required with a moment).
+
+    See Also
+    --------
+    nhswim.Mechanism : Its ``derive`` method takes the loads.
+    nhswim.RigidBody : The bodies they act on.
+    nhswim.model.drag_force : A drag law to use as a force.
+
+    Examples
+    --------
+    A wheel (``J = 0.5 kg m^2``) on a fixed axle, turned by a vertical
+    force ``F = 3 N`` at its rim (radius ``r = 0.2 m``) and a moment
+    ``M = 2 N m``: ``alpha_ddot = (F r cos(alpha) + M) / J``.
+
+    >>> import math
+    >>> import casadi as ca
+    >>> from nhswim import Load, Mechanism, RigidBody
+    >>> mech = Mechanism(["alpha"])
+    >>> alpha = mech["alpha"]
+    >>> wheel = RigidBody("wheel", 1.0, 0.5, ca.vertcat(0, 0), alpha)
+    >>> rim = ca.vertcat(0.2 * ca.cos(alpha), 0.2 * ca.sin(alpha))
+    >>> push = Load(rim, ca.vertcat(0, 3.0))
+    >>> turn = Load(wheel.position, ca.vertcat(0, 0), moment=2.0, angle=alpha)
+    >>> eq = mech.derive([wheel], loads=[push, turn])
+    >>> acc = ca.Function("acc", [mech.q, mech.qdot], [eq.accelerations])
+    >>> round(float(acc(0.5, 0.0)), 6), round((3.0 * 0.2 * math.cos(0.5) + 2.0) / 0.5, 6)
+    (5.053099, 5.053099)
     """
 
     point: SX
@@ -113,6 +160,34 @@ class VelocityConstraint:
     rate : casadi.SX
         The left-hand side as an expression of the mechanism's coordinates,
         velocities and time. It must be linear in the velocities.
+
+    See Also
+    --------
+    nhswim.Mechanism : ``knife_edge`` builds the no-side-slip constraint;
+        ``derive`` relaxes the constraints with multipliers.
+    nhswim.model.ConstrainedEquations : The multipliers it gets.
+
+    Examples
+    --------
+    A uniform disk (``m = 1 kg``, ``r = 0.2 m``, ``J = m r^2 / 2``)
+    rolling without slipping, ``x_dot - r phi_dot = 0``, pushed at its
+    centre by ``F = 3 N``: ``x_ddot = F / (m + J / r^2) = 2 m/s^2``, and
+    the multiplier is the friction force at the ground,
+    ``m x_ddot - F = -1 N``.
+
+    >>> import casadi as ca
+    >>> from nhswim import Load, Mechanism, RigidBody, VelocityConstraint
+    >>> mech = Mechanism(["x", "phi"])
+    >>> disk = RigidBody("disk", 1.0, 0.5 * 0.2**2, ca.vertcat(mech["x"], 0), -mech["phi"])
+    >>> rolling = VelocityConstraint("rolling", mech.rate("x") - 0.2 * mech.rate("phi"))
+    >>> eq = mech.derive(
+    ...     [disk], constraints=[rolling], dependent=["phi"],
+    ...     loads=[Load(disk.position, ca.vertcat(3.0, 0))],
+    ... )
+    >>> f = ca.Function("f", [mech.q, mech.qdot], [eq.accelerations, eq.multipliers])
+    >>> acc, friction = f([0, 0], [0, 0])
+    >>> round(float(acc), 6), round(float(friction), 6)
+    (2.0, -1.0)
     """
 
     name: str
@@ -151,6 +226,39 @@ class ConstrainedEquations:
         for scleronomic constraints); ``dL_dt`` the explicit time derivative
         of the Lagrangian. Along any motion
         ``dh/dt = P_applied + P_actuation + P_constraint - dL_dt``.
+    constraint_names : tuple of str
+        Names of the velocity constraints, in the order of
+        ``multipliers``.
+
+    See Also
+    --------
+    nhswim.Mechanism : ``derive`` returns it.
+    nhswim.model.ChainEquations : Wraps it for a chain swimmer.
+
+    Examples
+    --------
+    A knife edge at the centre of a body (a unicycle, ``m = 2 kg``)
+    heading ``theta = 0.3 rad``, moving at ``x_dot = 1 m/s`` and turning at
+    ``0.5 rad/s``. The constraint fixes ``y_dot = tan(theta) x_dot``; the
+    multiplier is the centripetal force ``-m u theta_dot`` with the speed
+    ``u = x_dot / cos(theta)``:
+
+    >>> import math
+    >>> import casadi as ca
+    >>> from nhswim import Mechanism, RigidBody
+    >>> mech = Mechanism(["x", "y", "theta"])
+    >>> theta = mech["theta"]
+    >>> body = RigidBody("unicycle", 2.0, 0.1, ca.vertcat(mech["x"], mech["y"]), theta)
+    >>> edge = mech.knife_edge("edge", body.position, theta)
+    >>> eq = mech.derive([body], constraints=[edge], dependent=["y"])
+    >>> eq.independent, eq.dependent, eq.constraint_names
+    (('x', 'theta'), ('y',), ('edge',))
+    >>> f = ca.Function("f", [mech.q, mech.qdot], [eq.coordinate_rates, eq.multipliers])
+    >>> rates, lam = f([0, 0, 0.3], [1.0, 0, 0.5])
+    >>> round(float(rates[1]), 6), round(math.tan(0.3), 6)
+    (0.309336, 0.309336)
+    >>> round(float(lam), 6), round(-2.0 * 0.5 / math.cos(0.3), 6)
+    (-1.046752, -1.046752)
     """
 
     mechanism: Mechanism
@@ -191,6 +299,13 @@ class Mechanism:
         velocities and accelerations.
     t : casadi.SX
         Time.
+
+    See Also
+    --------
+    nhswim.RigidBody, nhswim.Load, nhswim.VelocityConstraint
+    nhswim.model.ConstrainedEquations : What ``derive`` returns.
+    nhswim.slot_car_equations : The slot car derived with it.
+    nhswim.model.chain_equations : Chain swimmers derived with it.
 
     Examples
     --------

@@ -59,6 +59,28 @@ def blasius_drag_coefficient(
         When an input is not finite and > 0, or when ``b`` overflows or
         underflows the range of normal floats (about 2.2e-308 to 1.8e308);
         the message names the input that contributes most to it.
+
+    See Also
+    --------
+    nhswim.Params : Its ``drag`` field is this ``b``.
+    nhswim.model.drag_force : The drag law ``D = b |v|^(3/2) sign(v)``.
+    nhswim.calibrate_drag : ``b`` fitted to a measured speed instead.
+
+    Examples
+    --------
+    A fin of 0.01 m^2 per face in water (``rho = 1000 kg/m^3``,
+    ``nu = 1e-6 m^2/s``), Reynolds number based on ``L = 0.1 m``:
+    ``b = 1.328 * 1000 * 0.01 * sqrt(1e-5) = 0.041995``.
+
+    >>> from nhswim import blasius_drag_coefficient
+    >>> b = blasius_drag_coefficient(rho=1000.0, A_f=0.01, nu=1e-6, L=0.1)
+    >>> round(b, 6)
+    0.041995
+
+    At 0.5 m/s the drag is then ``b 0.5^1.5``, N:
+
+    >>> round(b * 0.5**1.5, 6)
+    0.014847
     """
     values: dict[str, float] = {"k": k, "rho": rho, "A_f": A_f, "nu": nu, "L": L}
     for name, value in values.items():
@@ -180,11 +202,21 @@ class Params:
         which ``l1 cos(phi) + l2`` vanishes on the stroke (the fin constraint
         then cannot fix the head rotation).
 
+    See Also
+    --------
+    nhswim.blasius_drag_coefficient : ``drag`` from the fluid and the fin.
+    nhswim.SlotCarModel : The numeric model of one parameter set.
+    nhswim.model.slot_car_spec : The same swimmer as a chain.
+
     Examples
     --------
+    The paper's baseline with a larger stroke: one stroke per second
+    (``omega = 2 pi rad/s``) on a body 1 m long.
+
+    >>> from nhswim import Params
     >>> p = Params.table1(a=0.3)
-    >>> p.period
-    1.0
+    >>> p.period, p.length
+    (1.0, 1.0)
     """
 
     m1: float

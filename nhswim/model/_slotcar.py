@@ -64,6 +64,29 @@ class SlotCarEquations:
         Where the knife edge sits along body 2, as a fraction of the tail
         length ``2 l2`` from the joint (0.5: the tail centre G2, the paper's
         model); see :func:`slot_car_equations`.
+
+    See Also
+    --------
+    nhswim.slot_car_equations : Derives them.
+    nhswim.SlotCarModel : The same equations with numbers substituted.
+    nhswim.model.format_equations : Prints them readably.
+    nhswim.model.truncate : The Taylor truncation behind ``truncated``.
+
+    Examples
+    --------
+    The fin constraint gives the head's turning rate in closed form,
+    ``thetadot = -(v sin(theta + phi) + l2 phi_dot) / (l1 cos(phi) + l2)``:
+
+    >>> import math
+    >>> from nhswim import slot_car_equations
+    >>> eqs = slot_car_equations()
+    >>> rate = eqs.function(["thetadot"])
+    >>> state = dict(v=0.3, theta=0.1, phi=0.2, phi_dot=1.0, phi_ddot=0.0, D=0.0)
+    >>> sizes = dict(m1=5.0, J1=1.25, l1=0.3335, m2=0.0, J2=0.0, l2=0.1665)
+    >>> round(float(rate(**state, **sizes)["thetadot"]), 6)
+    -0.517188
+    >>> round(-(0.3 * math.sin(0.3) + 0.1665) / (0.3335 * math.cos(0.2) + 0.1665), 6)
+    -0.517188
     """
 
     symbols: dict
@@ -174,6 +197,31 @@ def slot_car_equations(fin_position: float = MID_TAIL) -> SlotCarEquations:
     -------
     SlotCarEquations
         Cached: the derivation runs once per process and position.
+
+    See Also
+    --------
+    nhswim.SlotCarEquations : What it returns.
+    nhswim.SlotCarModel : Numeric model built on these equations.
+    nhswim.Mechanism : The constrained-Lagrangian builder that derives them.
+    nhswim.model.chain_equations : The same for a general chain swimmer.
+
+    Examples
+    --------
+    With the knife edge at the tail's end, a distance ``d = 2 l2`` from
+    the joint, the head turns at
+    ``thetadot = -(v sin(theta + phi) + d phi_dot) / (l1 cos(phi) + d)``:
+
+    >>> import math
+    >>> from nhswim import slot_car_equations
+    >>> eqs = slot_car_equations(fin_position=1.0)
+    >>> rate = eqs.function(["thetadot"])
+    >>> state = dict(v=0.3, theta=0.1, phi=0.2, phi_dot=1.0, phi_ddot=0.0, D=0.0)
+    >>> sizes = dict(m1=5.0, J1=1.25, l1=0.3335, m2=0.0, J2=0.0, l2=0.1665)
+    >>> round(float(rate(**state, **sizes)["thetadot"]), 6)
+    -0.639016
+    >>> d = 2 * 0.1665
+    >>> round(-(0.3 * math.sin(0.3) + d) / (0.3335 * math.cos(0.2) + d), 6)
+    -0.639016
     """
     return _slot_car_equations(_check_fin_position(fin_position))
 
@@ -277,6 +325,15 @@ class SlotCarModel:
         :func:`slot_car_equations`. Used to place the nonholonomic point
         where the CFD measures it.
 
+    See Also
+    --------
+    nhswim.Params : The parameters.
+    nhswim.slot_car_equations : The symbolic equations it compiles.
+    nhswim.simulate : Integrates it from rest.
+    nhswim.periodic_orbit : Its steady stroke by collocation.
+    nhswim.harmonic_balance : Its steady stroke by harmonic balance.
+    nhswim.model.ChainModel : The general chain swimmer.
+
     Notes
     -----
     The methods :meth:`f`, :meth:`g`, :meth:`constraint_force`,
@@ -286,10 +343,17 @@ class SlotCarModel:
 
     Examples
     --------
+    At ``t = 0`` the tail swings through ``phi = 0`` at
+    ``phi_dot = a omega``; the fin then turns the head at
+    ``-l2 a omega / (l1 + l2)`` whatever the speed:
+
     >>> from nhswim import Params, SlotCarModel
     >>> model = SlotCarModel(Params.table1())
     >>> float(model.g(0.0, 0.0, 0.0))  # tail swinging, head at rest
     -0.41846...
+    >>> p = model.params
+    >>> round(-p.l2 * p.a * p.omega / (p.l1 + p.l2), 5)
+    -0.41846
     """
 
     def __init__(

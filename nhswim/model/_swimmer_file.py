@@ -128,10 +128,50 @@ def _entry(table: str, i: int, raw: Any) -> Any:
 def parse_swimmer(data: dict | str) -> ChainSpec:
     """A :class:`~nhswim.model.ChainSpec` from TOML text or its parsed table.
 
+    Parameters
+    ----------
+    data : dict or str
+        TOML text in the swimmer-file format (see the module description
+        above), or the table that ``tomllib.loads`` makes of it.
+
+    Returns
+    -------
+    ChainSpec
+        The validated swimmer.
+
     Raises
     ------
     ValueError
         Naming the offending field.
+
+    See Also
+    --------
+    nhswim.model.load_swimmer : Reads a file or a built-in swimmer.
+    nhswim.model.ChainSpec : The fields the tables fill.
+
+    Examples
+    --------
+    A one-link sleigh, 1 m long, with its knife edge 0.3 m behind the
+    centre:
+
+    >>> from nhswim.model import parse_swimmer
+    >>> spec = parse_swimmer('''
+    ... name = "sleigh"
+    ... head = "free"
+    ... [[links]]
+    ... length = 1.0
+    ... mass = 2.0
+    ... inertia = 0.3
+    ... [[fins]]
+    ... link = 0
+    ... offset = -0.3
+    ... ''')
+    >>> spec.name, spec.head, spec.length, spec.mass, spec.fins[0].offset
+    ('sleigh', 'free', 1.0, 2.0, -0.3)
+    >>> parse_swimmer({"links": [{"length": 1.0, "colour": "red"}], "fins": [{"link": 0}]})
+    Traceback (most recent call last):
+    ...
+    ValueError: links[0].colour: unknown key; allowed: length, mass, inertia, name
     """
     if isinstance(data, str):
         try:
@@ -175,10 +215,54 @@ def parse_swimmer(data: dict | str) -> ChainSpec:
 def load_swimmer(name_or_path: str | Path) -> ChainSpec:
     """A built-in swimmer by name (``slotcar``, ``sleigh``, ``three-link``) or a TOML file.
 
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path
+        A built-in name, or the path of a swimmer file (TOML; the format is
+        in the module description above and in :func:`parse_swimmer`).
+
+    Returns
+    -------
+    ChainSpec
+        The swimmer.
+
     Raises
     ------
     ValueError
         For an unknown name, a missing file or a malformed one.
+
+    See Also
+    --------
+    nhswim.model.parse_swimmer : The same from TOML text.
+    nhswim.model.slot_car_spec : The built-in ``slotcar``.
+    nhswim.model.ChainModel : The numeric model of the spec.
+
+    Examples
+    --------
+    The built-in three-link swimmer has the slot car's head and its tail
+    cut in two driven links:
+
+    >>> from nhswim.model import load_swimmer
+    >>> spec = load_swimmer("three-link")
+    >>> [link.length for link in spec.links], [j.phase for j in spec.joints]
+    ([0.667, 0.1665, 0.1665], [0.0, -0.5])
+
+    A swimmer file:
+
+    >>> import pathlib, tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = pathlib.Path(tmp) / "rod.toml"
+    ...     _ = path.write_text('''
+    ... head = "free"
+    ... [[links]]
+    ... length = 0.5
+    ... mass = 1.0
+    ... [[fins]]
+    ... link = 0
+    ... ''')
+    ...     spec = load_swimmer(path)
+    >>> spec.head, spec.length, spec.mass
+    ('free', 0.5, 1.0)
     """
     key = str(name_or_path)
     if key in BUILTIN_SWIMMERS:

@@ -34,6 +34,29 @@ def truncate(expr: ca.SX, small: Sequence[ca.SX], order: int) -> ca.SX:
     casadi.SX
         The polynomial part of ``expr`` of total degree <= ``order`` in the
         small variables.
+
+    Raises
+    ------
+    ValueError
+        When ``order`` is not an integer >= 0.
+
+    See Also
+    --------
+    nhswim.model.order_in : The degrees an expression has.
+    nhswim.SlotCarModel : ``truncated`` gives the cubic slot-car model.
+    nhswim.SlotCarEquations : ``truncated`` truncates every expression.
+
+    Examples
+    --------
+    The cubic truncation of ``sin(x)`` is ``x - x^3 / 6``; a variable
+    that is not small (here ``v``) enters its coefficients exactly:
+
+    >>> import casadi as ca
+    >>> from nhswim.model import truncate
+    >>> x, v = ca.SX.sym("x"), ca.SX.sym("v")
+    >>> cubic = ca.Function("cubic", [x, v], [truncate(ca.sin(v * x), [x], 3)])
+    >>> round(float(cubic(0.1, 2.0)), 6), round(2.0 * 0.1 - (2.0 * 0.1) ** 3 / 6, 6)
+    (0.198667, 0.198667)
     """
     if int(order) != order or order < 0:
         raise ValueError(f"order = {order!r} is out of range: must be an integer >= 0")
@@ -51,12 +74,41 @@ def order_in(expr: ca.SX, small: Sequence[ca.SX], max_order: int = 12, tol: floa
     coefficients in the bookkeeping parameter are tested for being
     identically zero (structurally zero, or zero at random points).
 
+    Parameters
+    ----------
+    expr : casadi.SX
+        A scalar expression.
+    small : sequence of casadi.SX
+        Scalar symbols of first order.
+    max_order : int
+        Highest degree tested.
+    tol : float
+        A coefficient counts as zero when its values at the test points are
+        at most ``tol * k!`` in magnitude (``k`` the degree).
+
     Returns
     -------
     tuple of int
         ``(lowest, highest)`` degree present up to ``max_order``; ``highest``
         equals ``max_order`` when the expression is not a polynomial of lower
-        degree.
+        degree. ``(None, None)`` for an expression that is zero.
+
+    See Also
+    --------
+    nhswim.model.truncate : Keeps the terms up to a degree.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> from nhswim.model import order_in
+    >>> x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    >>> order_in(x**2 + x**3 * y, [x]), order_in(x**2 + x**3 * y, [x, y])
+    ((2, 3), (2, 4))
+
+    ``cos(x) - 1`` starts at degree 2 and is no polynomial:
+
+    >>> order_in(ca.cos(x) - 1, [x], max_order=8)
+    (2, 8)
     """
     import numpy as np
 
