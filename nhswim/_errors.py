@@ -17,7 +17,30 @@ __all__ = [
 
 
 class NhswimError(RuntimeError):
-    """Base class of the errors that nhswim raises on purpose."""
+    """Base class of the errors that nhswim raises on purpose.
+
+    Catching it separates a failure of the computation (an integrator or a
+    solver that gave up, a run that never settled) from a bad argument,
+    which raises :class:`TypeError` or :class:`ValueError` instead.
+
+    See Also
+    --------
+    nhswim.IntegrationError, nhswim.SteadyStateNotReached
+    nhswim.ConvergenceError, nhswim.ContinuationError, nhswim.SolverOptionError
+
+    Examples
+    --------
+    Three strokes from rest are far too few to settle (about a hundred
+    are needed with the Table 1 parameters):
+
+    >>> from nhswim import NhswimError, Params, SlotCarModel, simulate
+    >>> result = simulate(SlotCarModel(Params.table1()), periods=3)
+    >>> try:
+    ...     result.require_steady()
+    ... except NhswimError as exc:
+    ...     print(type(exc).__name__)
+    SteadyStateNotReached
+    """
 
 
 class IntegrationError(NhswimError):
@@ -29,6 +52,24 @@ class IntegrationError(NhswimError):
         Last time, in seconds, up to which the solution is valid.
     reason : str
         The integrator's own account of the failure.
+
+    See Also
+    --------
+    nhswim.simulate : Raises it.
+    nhswim.IDASOptions : The step limit and tolerances of IDAS.
+
+    Examples
+    --------
+    Five internal steps cannot reach the first output time (1/64 of a
+    stroke of 1 s):
+
+    >>> from nhswim import IDASOptions, IntegrationError, Params, SlotCarModel, simulate
+    >>> model = SlotCarModel(Params.table1())
+    >>> try:
+    ...     simulate(model, periods=3, options=IDASOptions(max_steps=5))
+    ... except IntegrationError as exc:
+    ...     print(exc.t_reached < 1 / 64, "TOO_MUCH_WORK" in exc.reason)
+    True True
     """
 
     def __init__(self, t_reached: float, reason: str):
@@ -38,7 +79,25 @@ class IntegrationError(NhswimError):
 
 
 class SteadyStateNotReached(NhswimError):
-    """A steady-state value was requested from a run that never settled."""
+    """A steady-state value was requested from a run that never settled.
+
+    See Also
+    --------
+    nhswim.SimulationResult : ``require_steady`` raises it.
+    nhswim.periodic_orbit : The steady stroke without the transient.
+
+    Examples
+    --------
+    >>> from nhswim import Params, SlotCarModel, SteadyStateNotReached, simulate
+    >>> result = simulate(SlotCarModel(Params.table1()), periods=3)
+    >>> result.steady
+    False
+    >>> try:
+    ...     result.require_steady()
+    ... except SteadyStateNotReached as exc:
+    ...     print(exc)
+    no steady state within 3 strokes: the last stroke-to-stroke change is ... run more periods
+    """
 
 
 class ConvergenceError(NhswimError):
@@ -52,6 +111,23 @@ class ConvergenceError(NhswimError):
         Iterations taken.
     max_residual : float
         Largest absolute residual of the equations at the last iterate.
+
+    See Also
+    --------
+    nhswim.periodic_orbit, nhswim.harmonic_balance, nhswim.calibrate_drag
+    nhswim.steady.optimal_gait, nhswim.steady.chain_orbit
+
+    Examples
+    --------
+    IPOPT stopped after one iteration of the collocation problem:
+
+    >>> from nhswim import ConvergenceError, Params, SlotCarModel, periodic_orbit
+    >>> model = SlotCarModel(Params.table1())
+    >>> try:
+    ...     periodic_orbit(model, elements=8, degree=2, solver_options={"max_iter": 1})
+    ... except ConvergenceError as exc:
+    ...     print(exc.status, exc.iterations)
+    Maximum_Iterations_Exceeded 1
     """
 
     def __init__(self, what: str, status: str, iterations: int, max_residual: float):
@@ -81,6 +157,20 @@ class SolverOptionError(NhswimError, ValueError):
         All the options given.
     reason : str
         The solver's own account.
+
+    See Also
+    --------
+    nhswim.periodic_orbit, nhswim.harmonic_balance : Take ``solver_options``.
+
+    Examples
+    --------
+    >>> from nhswim import Params, SlotCarModel, SolverOptionError, periodic_orbit
+    >>> model = SlotCarModel(Params.table1())
+    >>> try:
+    ...     periodic_orbit(model, elements=8, degree=2, solver_options={"no_such_option": 1})
+    ... except SolverOptionError as exc:
+    ...     print(exc.solver, exc.option, isinstance(exc, ValueError))
+    ipopt no_such_option True
     """
 
     def __init__(self, argument: str, solver: str, option, options: dict, reason: str):
@@ -94,4 +184,24 @@ class SolverOptionError(NhswimError, ValueError):
 
 
 class ResolutionWarning(UserWarning):
-    """A sampled quantity (e.g. a stroke mean) is not resolved by the samples."""
+    """A sampled quantity (e.g. a stroke mean) is not resolved by the samples.
+
+    See Also
+    --------
+    nhswim.simulate : Warns when ``samples_per_period`` under-resolves the
+        steady stroke.
+
+    Examples
+    --------
+    A heavily damped swimmer settles within 40 strokes; 8 samples a
+    stroke do not resolve its mean speed to the steady tolerance:
+
+    >>> import warnings
+    >>> from nhswim import Params, ResolutionWarning, SlotCarModel, simulate
+    >>> model = SlotCarModel(Params.table1(drag=20.0))
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     result = simulate(model, periods=40, samples_per_period=8, steady_tol=1e-6)
+    >>> result.steady, [w.category.__name__ for w in caught]
+    (True, ['ResolutionWarning'])
+    """

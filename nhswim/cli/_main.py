@@ -64,7 +64,27 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """Build the full ``nhswim`` argument parser with every subcommand."""
+    """Build the full ``nhswim`` argument parser with every subcommand.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser of :func:`nhswim.cli.main`; its errors are one line on
+        stderr and exit status 2.
+
+    See Also
+    --------
+    nhswim.cli.main : Parses with it and runs the subcommand.
+
+    Examples
+    --------
+    Options not given take the preset's values (Table 1 by default):
+
+    >>> from nhswim.cli import build_parser
+    >>> args = build_parser().parse_args(["simulate", "--a", "0.3", "--periods", "20"])
+    >>> args.command, args.preset, args.a, args.periods, args.samples_per_period
+    ('simulate', 'table1', 0.3, 20, 64)
+    """
     from nhswim import __version__
 
     parser = _Parser(
@@ -107,6 +127,37 @@ def main(argv: Sequence[str] | None = None) -> int:
         Exit status: 0 on success, 2 on a usage error (bad option, bad
         path, a size above its cap), 1 on a solver failure or an error
         while writing the results, 130 when interrupted.
+
+    See Also
+    --------
+    nhswim.cli.build_parser : The options of every subcommand.
+    nhswim.simulate : What ``nhswim simulate`` runs.
+
+    Examples
+    --------
+    ``nhswim simulate --periods 3 --json``, three strokes of the Table 1
+    swimmer, far from steady:
+
+    >>> import contextlib, io, json
+    >>> from nhswim.cli import main
+    >>> out = io.StringIO()
+    >>> with contextlib.redirect_stdout(out):
+    ...     status = main(["simulate", "--periods", "3", "--json"])
+    >>> summary = json.loads(out.getvalue())
+    >>> status, summary["periods"], summary["steady"], summary["params"]["a"]
+    (0, 3, False, 0.2)
+
+    A stroke too wide for the fin constraint is a usage error: with
+    Table 1's half lengths, ``l1 cos(a) + l2`` vanishes at
+    ``a = acos(-l2 / l1) = 2.09353 rad``:
+
+    >>> err = io.StringIO()
+    >>> with contextlib.redirect_stderr(err):
+    ...     status = main(["simulate", "--a", "3.0"])
+    >>> status
+    2
+    >>> print(err.getvalue().strip())
+    nhswim simulate: error: a = 3.0 is out of range: ... it must be < 2.09353 rad
     """
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -29,6 +29,35 @@ def last_periods(result, n: int = 3):
     """The rows of the last ``n`` strokes of a run (regular-grid runs).
 
     The time column is shifted so that the window starts at zero.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run of :func:`nhswim.simulate`.
+    n : int
+        Number of strokes.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The rows of ``result.frame`` with ``t`` in ``[0, n T]`` (s), ``T``
+        the stroke period.
+
+    See Also
+    --------
+    nhswim.simulate : Makes the run.
+    nhswim.plotting.plot_steady_lambda : Plots the fin force over this window.
+
+    Examples
+    --------
+    Two strokes of 1 s sampled 64 times each, both ends included:
+
+    >>> from nhswim import Params, SlotCarModel, simulate
+    >>> result = simulate(SlotCarModel(Params.table1()), periods=3)
+    >>> from nhswim.plotting import last_periods
+    >>> window = last_periods(result, 2)
+    >>> len(window), float(window["t"].iloc[0]), float(window["t"].iloc[-1])
+    (129, 0.0, 2.0)
     """
     T = result.params.period
     df = result.frame
@@ -48,7 +77,40 @@ def _save(fig: Figure, path) -> Figure:
 
 def plot_overview(result, path=None) -> Figure:
     """Four panels of one run: speed from rest, and three steady strokes of
-    head angle, fin force and thrust against the stroke angle."""
+    head angle, fin force and thrust against the stroke angle.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run of :func:`nhswim.simulate` of at least three strokes.
+    path : str or pathlib.Path, optional
+        Where to save the figure (PNG at 130 dpi; folders are created).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    See Also
+    --------
+    nhswim.simulate : Makes the run.
+    nhswim.plotting.plot_thrust_vs_stroke : The last panel on its own.
+
+    Examples
+    --------
+    Three strokes from rest are not steady, and the title says so; the
+    thrust panel spans the stroke, ``phi = +-a = +-11.4592 deg``:
+
+    >>> from nhswim import Params, SlotCarModel, simulate
+    >>> result = simulate(SlotCarModel(Params.table1()), periods=3)
+    >>> from nhswim.plotting import plot_overview
+    >>> fig = plot_overview(result)
+    >>> [ax.get_title() for ax in fig.axes]
+    ['forward speed from rest', 'head and tail angles', 'fin-normal force', 'thrust against stroke']
+    >>> fig.get_suptitle()
+    'full model, a = 0.2 rad, omega = 6.283 rad/s, drag = 1 (NOT steady)'
+    >>> round(float(max(fig.axes[3].lines[0].get_xdata())), 4)
+    11.4592
+    """
     fig = Figure(figsize=(10, 7), layout="constrained")
     ax = fig.subplots(2, 2)
     df = result.frame
@@ -87,7 +149,35 @@ def plot_overview(result, path=None) -> Figure:
 
 
 def plot_velocity_from_rest(results: Mapping[float, SimulationResult], path=None) -> Figure:
-    """Forward speed from rest, one curve per amplitude (``{a: result}``)."""
+    """Forward speed from rest, one curve per amplitude (``{a: result}``).
+
+    Parameters
+    ----------
+    results : mapping of float to SimulationResult
+        Runs by stroke amplitude (rad).
+    path : str or pathlib.Path, optional
+        Where to save the figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    See Also
+    --------
+    nhswim.sweep : Runs over a range of amplitudes.
+    nhswim.plotting.plot_steady_lambda : The steady fin force of such runs.
+
+    Examples
+    --------
+    >>> from nhswim import Params, SlotCarModel, simulate
+    >>> from nhswim.plotting import plot_velocity_from_rest
+    >>> runs = {a: simulate(SlotCarModel(Params.table1(a=a)), periods=3) for a in (0.1, 0.2)}
+    >>> fig = plot_velocity_from_rest(runs)
+    >>> [text.get_text() for text in fig.axes[0].get_legend().get_texts()]
+    ['a = 0.1', 'a = 0.2']
+    >>> [float(line.get_ydata()[0]) for line in fig.axes[0].lines]  # from rest
+    [0.0, 0.0]
+    """
     fig = Figure(figsize=(7, 4.2), layout="constrained")
     ax = fig.subplots()
     for a, res in results.items():
@@ -98,7 +188,35 @@ def plot_velocity_from_rest(results: Mapping[float, SimulationResult], path=None
 
 
 def plot_steady_lambda(results: Mapping[float, SimulationResult], path=None) -> Figure:
-    """Steady fin-normal force over three strokes, one curve per amplitude."""
+    """Steady fin-normal force over three strokes, one curve per amplitude.
+
+    Parameters
+    ----------
+    results : mapping of float to SimulationResult
+        Runs by stroke amplitude (rad), each of at least three strokes.
+    path : str or pathlib.Path, optional
+        Where to save the figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    See Also
+    --------
+    nhswim.plotting.last_periods : The window plotted.
+    nhswim.plotting.plot_velocity_from_rest : The speed of the same runs.
+
+    Examples
+    --------
+    Each curve spans the last three strokes of 1 s:
+
+    >>> from nhswim import Params, SlotCarModel, simulate
+    >>> from nhswim.plotting import plot_steady_lambda
+    >>> runs = {a: simulate(SlotCarModel(Params.table1(a=a)), periods=3) for a in (0.1, 0.2)}
+    >>> fig = plot_steady_lambda(runs)
+    >>> [(float(line.get_xdata()[0]), float(line.get_xdata()[-1])) for line in fig.axes[0].lines]
+    [(0.0, 3.0), (0.0, 3.0)]
+    """
     fig = Figure(figsize=(7, 4.2), layout="constrained")
     ax = fig.subplots()
     for a, res in results.items():
@@ -114,7 +232,36 @@ def plot_steady_lambda(results: Mapping[float, SimulationResult], path=None) -> 
 
 
 def plot_thrust_vs_stroke(result, path=None) -> Figure:
-    """Steady thrust against the tail angle: a figure-eight (two peaks per stroke)."""
+    """Steady thrust against the tail angle: a figure-eight (two peaks per stroke).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run of :func:`nhswim.simulate`; its last stroke is plotted.
+    path : str or pathlib.Path, optional
+        Where to save the figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    See Also
+    --------
+    nhswim.plotting.plot_overview : This panel with three others.
+    nhswim.periodic_orbit : The steady stroke without the transient.
+
+    Examples
+    --------
+    The curve spans the stroke, ``phi = +-a``:
+
+    >>> from nhswim import Params, SlotCarModel, simulate
+    >>> result = simulate(SlotCarModel(Params.table1()), periods=3)
+    >>> from nhswim.plotting import plot_thrust_vs_stroke
+    >>> fig = plot_thrust_vs_stroke(result)
+    >>> phi = fig.axes[0].lines[0].get_xdata()
+    >>> round(float(phi.min()), 6), round(float(phi.max()), 6)
+    (-0.2, 0.2)
+    """
     fig = Figure(figsize=(5.5, 4.5), layout="constrained")
     ax = fig.subplots()
     last = last_periods(result, 1)
