@@ -64,6 +64,29 @@ class SlotCarEquations:
         Where the knife edge sits along body 2, as a fraction of the tail
         length ``2 l2`` from the joint (0.5: the tail centre G2, the paper's
         model); see :func:`slot_car_equations`.
+
+    See Also
+    --------
+    nhswim.slot_car_equations : Derives them.
+    nhswim.SlotCarModel : The same equations with numbers substituted.
+    nhswim.model.format_equations : Prints them readably.
+    nhswim.model.truncate : The Taylor truncation behind ``truncated``.
+
+    Examples
+    --------
+    The fin constraint gives the head's turning rate in closed form,
+    ``thetadot = -(v sin(theta + phi) + l2 phi_dot) / (l1 cos(phi) + l2)``:
+
+    >>> import math
+    >>> from nhswim import slot_car_equations
+    >>> eqs = slot_car_equations()
+    >>> rate = eqs.function(["thetadot"])
+    >>> state = dict(v=0.3, theta=0.1, phi=0.2, phi_dot=1.0, phi_ddot=0.0, D=0.0)
+    >>> sizes = dict(m1=5.0, J1=1.25, l1=0.3335, m2=0.0, J2=0.0, l2=0.1665)
+    >>> round(float(rate(**state, **sizes)["thetadot"]), 6)
+    -0.517188
+    >>> round(-(0.3 * math.sin(0.3) + 0.1665) / (0.3335 * math.cos(0.2) + 0.1665), 6)
+    -0.517188
     """
 
     symbols: dict
@@ -174,6 +197,31 @@ def slot_car_equations(fin_position: float = MID_TAIL) -> SlotCarEquations:
     -------
     SlotCarEquations
         Cached: the derivation runs once per process and position.
+
+    See Also
+    --------
+    nhswim.SlotCarEquations : What it returns.
+    nhswim.SlotCarModel : Numeric model built on these equations.
+    nhswim.Mechanism : The constrained-Lagrangian builder that derives them.
+    nhswim.model.chain_equations : The same for a general chain swimmer.
+
+    Examples
+    --------
+    With the knife edge at the tail's end, a distance ``d = 2 l2`` from
+    the joint, the head turns at
+    ``thetadot = -(v sin(theta + phi) + d phi_dot) / (l1 cos(phi) + d)``:
+
+    >>> import math
+    >>> from nhswim import slot_car_equations
+    >>> eqs = slot_car_equations(fin_position=1.0)
+    >>> rate = eqs.function(["thetadot"])
+    >>> state = dict(v=0.3, theta=0.1, phi=0.2, phi_dot=1.0, phi_ddot=0.0, D=0.0)
+    >>> sizes = dict(m1=5.0, J1=1.25, l1=0.3335, m2=0.0, J2=0.0, l2=0.1665)
+    >>> round(float(rate(**state, **sizes)["thetadot"]), 6)
+    -0.639016
+    >>> d = 2 * 0.1665
+    >>> round(-(0.3 * math.sin(0.3) + d) / (0.3335 * math.cos(0.2) + d), 6)
+    -0.639016
     """
     return _slot_car_equations(_check_fin_position(fin_position))
 
@@ -277,6 +325,15 @@ class SlotCarModel:
         :func:`slot_car_equations`. Used to place the nonholonomic point
         where the CFD measures it.
 
+    See Also
+    --------
+    nhswim.Params : The parameters.
+    nhswim.slot_car_equations : The symbolic equations it compiles.
+    nhswim.simulate : Integrates it from rest.
+    nhswim.periodic_orbit : Its steady stroke by collocation.
+    nhswim.harmonic_balance : Its steady stroke by harmonic balance.
+    nhswim.model.ChainModel : The general chain swimmer.
+
     Notes
     -----
     The methods :meth:`f`, :meth:`g`, :meth:`constraint_force`,
@@ -286,10 +343,17 @@ class SlotCarModel:
 
     Examples
     --------
+    At ``t = 0`` the tail swings through ``phi = 0`` at
+    ``phi_dot = a omega``; the fin then turns the head at
+    ``-l2 a omega / (l1 + l2)`` whatever the speed:
+
     >>> from nhswim import Params, SlotCarModel
     >>> model = SlotCarModel(Params.table1())
     >>> float(model.g(0.0, 0.0, 0.0))  # tail swinging, head at rest
     -0.41846...
+    >>> p = model.params
+    >>> round(-p.l2 * p.a * p.omega / (p.l1 + p.l2), 5)
+    -0.41846
     """
 
     def __init__(
@@ -313,7 +377,25 @@ class SlotCarModel:
                     f"fin_position = {fin_position!r} is out of range: l1 cos(a) + "
                     f"2 fin_position l2 vanishes on the stroke"
                 )
-        self._eqs = _equations
+        self._setup(params, _equations)
+
+    @classmethod
+    def _from_equations(cls, params: Params, equations: SlotCarEquations) -> SlotCarModel:
+        """A model of ``params`` on equations derived elsewhere (e.g. a truncation).
+
+        The private constructor behind :meth:`truncated`; the keyword
+        ``_equations`` of the constructor does the same and is kept only for
+        its remaining callers.
+        """
+        if not isinstance(params, Params):
+            raise TypeError(f"params must be a nhswim.Params, got {type(params).__name__}")
+        model = cls.__new__(cls)
+        model.params = params
+        model._setup(params, equations)
+        return model
+
+    def _setup(self, params: Params, equations: SlotCarEquations) -> None:
+        self._eqs = equations
         check_model_scales(params)
         self._build()
 
@@ -356,9 +438,9 @@ class SlotCarModel:
         """
         if self.order is not None:
             raise ValueError("truncated: this model is already truncated; truncate the full model")
-        return SlotCarModel(
+        return SlotCarModel._from_equations(
             self.params,
-            _equations=_truncated_equations(order, _canonical_names(small), self.fin_position),
+            _truncated_equations(order, _canonical_names(small), self.fin_position),
         )
 
     def equations(self) -> SlotCarEquations:
