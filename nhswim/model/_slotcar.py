@@ -361,31 +361,26 @@ class SlotCarModel:
         params: Params,
         *,
         fin_position: float | None = None,
-        _equations: SlotCarEquations | None = None,
     ):
         if not isinstance(params, Params):
             raise TypeError(f"params must be a nhswim.Params, got {type(params).__name__}")
-        if _equations is not None and fin_position is not None:
-            raise ValueError("give fin_position or _equations, not both")
         self.params = params
-        if _equations is None:
-            fp = MID_TAIL if fin_position is None else _check_fin_position(fin_position)
-            _equations = slot_car_equations(fp)
-            d = 2 * fp * params.l2
-            if params.l1 * np.cos(params.a) + d <= 1e-9 * (params.l1 + params.l2):
-                raise ValueError(
-                    f"fin_position = {fin_position!r} is out of range: l1 cos(a) + "
-                    f"2 fin_position l2 vanishes on the stroke"
-                )
-        self._setup(params, _equations)
+        fp = MID_TAIL if fin_position is None else _check_fin_position(fin_position)
+        d = 2 * fp * params.l2
+        if params.l1 * np.cos(params.a) + d <= 1e-9 * (params.l1 + params.l2):
+            raise ValueError(
+                f"fin_position = {fin_position!r} is out of range: l1 cos(a) + "
+                f"2 fin_position l2 vanishes on the stroke"
+            )
+        self._setup(params, slot_car_equations(fp))
 
     @classmethod
     def _from_equations(cls, params: Params, equations: SlotCarEquations) -> SlotCarModel:
         """A model of ``params`` on equations derived elsewhere (e.g. a truncation).
 
-        The private constructor behind :meth:`truncated`; the keyword
-        ``_equations`` of the constructor does the same and is kept only for
-        its remaining callers.
+        The private constructor behind :meth:`truncated` and the solvers that
+        change a parameter of a model they already hold (the equations are
+        reused, not derived again).
         """
         if not isinstance(params, Params):
             raise TypeError(f"params must be a nhswim.Params, got {type(params).__name__}")

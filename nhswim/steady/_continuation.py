@@ -224,7 +224,7 @@ def continuation(
 
 
 def _model_at(model: SlotCarModel, parameter: str, value: float) -> SlotCarModel:
-    return SlotCarModel(model.params.replace(**{parameter: value}), _equations=model._eqs)
+    return SlotCarModel._from_equations(model.params.replace(**{parameter: value}), model._eqs)
 
 
 def _waveforms_at(model, parameter: str, value: float) -> Waveforms:

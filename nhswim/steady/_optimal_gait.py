@@ -83,7 +83,7 @@ class OptimalGait:
     ...     model, vary=("a1",), objective="cot", speed=0.5, elements=8, degree=3
     ... )
     >>> best.objective, best.status
-    ('cot', 'Solve_Succeeded')
+    ('cot', 'converged')
     >>> eff = best.orbit.efficiency
     >>> print(f"{eff.mean_speed:.6f} m/s at a1 = {best.gait['a1']:.4f} rad")
     0.500000 m/s at a1 = 0.1812 rad
