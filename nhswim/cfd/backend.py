@@ -112,7 +112,34 @@ def _resolve(name: str | None) -> str:
 
 
 def get_backend() -> str:
-    """The backend new solvers use: ``"numpy"`` or ``"numba"``."""
+    """The backend new solvers use: ``"numpy"`` or ``"numba"``.
+
+    Returns
+    -------
+    str
+        The setting of :func:`set_backend`, or, before any call of it, that of
+        ``NHSWIM_CFD_BACKEND`` (``auto``, the default, resolves to ``"numba"``
+        when Numba can be imported and to ``"numpy"`` otherwise).
+
+    See Also
+    --------
+    nhswim.cfd.set_backend : Change the setting.
+    nhswim.cfd.get_threads : Threads of the ``"numba"`` backend.
+    nhswim.cfd.Solver : Reads the setting when it is built (its ``backend``).
+
+    Examples
+    --------
+    The setting is one of the two backends, whichever the environment chose:
+
+    >>> from nhswim.cfd import get_backend, set_backend
+    >>> get_backend() in ("numpy", "numba")
+    True
+    >>> set_backend("numpy")
+    'numpy'
+    >>> get_backend()
+    'numpy'
+    >>> _ = set_backend(None)  # back to the environment's choice
+    """
     if _state["backend"] is None:
         _state["backend"] = _resolve(None)
     return _state["backend"]
@@ -126,13 +153,98 @@ def set_backend(name: str | None) -> str:
     name : str or None
         ``"numpy"``, ``"numba"``, ``"auto"`` (Numba when installed), or None
         for the value of ``NHSWIM_CFD_BACKEND`` (``auto`` when unset).
+
+    Returns
+    -------
+    str
+        The backend now in force, ``"numpy"`` or ``"numba"`` (``"auto"`` and
+        None resolved).
+
+    Raises
+    ------
+    ValueError
+        If ``name`` (or ``NHSWIM_CFD_BACKEND``, for None) is not one of the
+        names above.
+    ImportError
+        If ``name`` is ``"numba"`` and Numba is not installed.
+
+    See Also
+    --------
+    nhswim.cfd.get_backend : The current setting.
+    nhswim.cfd.set_threads : Threads of the ``"numba"`` backend.
+    nhswim.cfd.Solver : Its ``backend`` attribute overrides the setting per solver.
+
+    Notes
+    -----
+    Solvers already built keep the backend they were built with.  Both
+    backends give the same step to round-off, so a Taylor-Green vortex decays
+    at the same rate on either (second example).
+
+    Examples
+    --------
+    >>> from nhswim.cfd import get_backend, set_backend
+    >>> set_backend("numpy")
+    'numpy'
+    >>> get_backend()
+    'numpy'
+    >>> _ = set_backend(None)  # back to the environment's choice
+
+    One step of the 16 x 16 periodic Taylor-Green vortex (``nu = 0.1``,
+    ``dt = 0.05``) on each backend that is installed: the amplitude of ``u``
+    falls by ``exp(-nu k_h^2 dt)`` with the discrete wavenumber ``k_h^2 = 2
+    (4/h^2) sin^2(h/2) = 1.9744`` (``h = 2 pi/16``), on both:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import BoundaryConditions, Grid, Solver, uniform_axis
+    >>> from nhswim.cfd.backend import numba_available
+    >>> ax = uniform_axis(16, 0.0, 2 * np.pi, periodic=True)
+    >>> bc = BoundaryConditions("periodic", "periodic", "periodic", "periodic")
+    >>> decay = []
+    >>> for name in ["numpy"] + (["numba"] if numba_available() else []):
+    ...     _ = set_backend(name)
+    ...     solver = Solver(Grid(ax, ax), bc, nu=0.1, dt=0.05)
+    ...     s = solver.state_from_functions(lambda x, y: np.sin(x) * np.cos(y),
+    ...                                     lambda x, y: -np.cos(x) * np.sin(y))
+    ...     u0 = np.abs(s.u).max()
+    ...     decay.append(round(float(np.abs(solver.step(s).u).max() / u0), 6))
+    >>> _ = set_backend(None)
+    >>> print(set(decay), round(float(np.exp(-0.1 * 1.9744297 * 0.05)), 6))
+    {0.990176} 0.990176
     """
     _state["backend"] = _resolve(name)
     return _state["backend"]
 
 
 def get_threads() -> int:
-    """Threads of the compiled kernels and FFT transforms of the numba backend (default 1)."""
+    """Threads of the compiled kernels and FFT transforms of the numba backend (default 1).
+
+    Returns
+    -------
+    int
+        The count of :func:`set_threads`, or, before any call of it, that of
+        ``NHSWIM_CFD_THREADS`` (1 when unset or below 1).
+
+    Raises
+    ------
+    ValueError
+        If ``NHSWIM_CFD_THREADS`` is set to something that is not an integer.
+
+    See Also
+    --------
+    nhswim.cfd.set_threads : Change the count.
+    nhswim.cfd.get_backend : The backend these threads belong to.
+
+    Examples
+    --------
+    >>> from nhswim.cfd import get_threads, set_threads
+    >>> set_threads(2)
+    2
+    >>> get_threads()
+    2
+    >>> _ = set_threads(None)  # back to NHSWIM_CFD_THREADS (1 when unset)
+    >>> get_threads() >= 1
+    True
+    """
     if _state["threads"] is None:
         env = os.environ.get(_THREADS_ENV, "").strip()
         try:
@@ -146,10 +258,44 @@ def get_threads() -> int:
 def set_threads(n: int | None) -> int:
     """Set the thread count (``None``: from ``NHSWIM_CFD_THREADS``, default 1).
 
+    Parameters
+    ----------
+    n : int or None
+        Threads of the compiled kernels, of the :mod:`scipy.fft` transforms
+        and of the BLAS of the ``"numba"`` backend, in ``[1, 1024]``; None
+        reads ``NHSWIM_CFD_THREADS`` again.
+
+    Returns
+    -------
+    int
+        The thread count now in force (as :func:`get_threads` returns it).
+
     Raises
     ------
     ValueError
         If ``n`` is not an integer in ``[1, 1024]``.
+
+    See Also
+    --------
+    nhswim.cfd.get_threads : The current count.
+    nhswim.cfd.set_backend : Choose the backend.
+
+    Notes
+    -----
+    The result of a step does not depend on the thread count (every thread
+    writes its own cells); only its wall time does.
+
+    Examples
+    --------
+    >>> from nhswim.cfd import set_threads
+    >>> set_threads(4)
+    4
+    >>> try:
+    ...     set_threads(0)
+    ... except ValueError as exc:
+    ...     print(exc)
+    threads = 0 is not an integer in the allowed range [1, 1024]
+    >>> _ = set_threads(None)  # back to NHSWIM_CFD_THREADS (1 when unset)
     """
     if n is not None and (isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 1024):
         raise ValueError(f"threads = {n!r} is not an integer in the allowed range [1, 1024]")

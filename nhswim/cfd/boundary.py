@@ -45,10 +45,51 @@ class BoundaryConditions:
     Parameters
     ----------
     west, east, south, north : str
-        Side kinds from :data:`SIDE_KINDS`.
+        Side kinds from ``SIDE_KINDS``: ``"periodic"``, ``"wall"``,
+        ``"slip"``, ``"inflow"`` (west only) or ``"outflow"`` (east only).
+        The default is the channel of the slot car: inflow, outflow and two
+        free-slip sides.
     wall_velocity : tuple of float
         Tangential velocity of ``wall`` sides, in the order (west, east,
         south, north) (velocity units, e.g. ``L/T``); ignored for other kinds.
+
+    Raises
+    ------
+    ValueError
+        If a kind is unknown, only one of two opposite sides is periodic, or
+        an inflow is not on the west or an outflow not on the east.
+
+    See Also
+    --------
+    nhswim.cfd.Solver : Takes the boundary conditions with the grid.
+    nhswim.cfd.Grid : Its axes must be periodic where the sides are.
+    nhswim.cfd.centre_operator : The 1-D operators the sides select.
+    nhswim.cfd.face_operator : The same for the normal velocity.
+
+    Examples
+    --------
+    The lid-driven cavity: four walls, the north one sliding at speed 1.  The
+    ghost cells mirror ``u`` so that the mean of a ghost and its interior
+    neighbour is the wall's speed (here ``u = 0`` inside):
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import BoundaryConditions
+    >>> bc = BoundaryConditions("wall", "wall", "wall", "wall",
+    ...                         wall_velocity=(0.0, 0.0, 0.0, 1.0))
+    >>> bc.has_inflow, bc.periodic_x
+    (False, False)
+    >>> up = bc.pad_u(np.zeros((5, 4)))  # 4 x 4 cells: u on 5 x 4 faces
+    >>> up.shape, (0.5 * (up[1:-1, -1] + up[1:-1, -2])).tolist()
+    ((7, 6), [1.0, 1.0, 1.0, 1.0, 1.0])
+
+    Inflow and outflow are tied to their sides:
+
+    >>> try:
+    ...     BoundaryConditions(west="outflow", east="inflow")
+    ... except ValueError as exc:
+    ...     print(exc)
+    boundary west = 'outflow' is not allowed: inflow is supported on the west side only,
+    outflow on the east side only
     """
 
     west: str = "inflow"

@@ -6,7 +6,26 @@ __all__ = ["CFDError", "CFDBlowUp", "CheckpointError"]
 
 
 class CFDError(RuntimeError):
-    """Base class of the errors the CFD solver raises on purpose."""
+    """Base class of the errors the CFD solver raises on purpose.
+
+    A :class:`RuntimeError`, so one ``except CFDError`` catches a blow-up
+    (:class:`~nhswim.cfd.CFDBlowUp`) and a bad checkpoint
+    (:class:`~nhswim.cfd.CheckpointError`) alike.
+
+    See Also
+    --------
+    nhswim.cfd.CFDBlowUp : The solution became non-finite or too fast.
+    nhswim.cfd.CheckpointError : A checkpoint cannot be used.
+    nhswim.cfd.CouplingError : A free body's coupling failed.
+
+    Examples
+    --------
+    >>> from nhswim.cfd import CFDBlowUp, CFDError, CheckpointError
+    >>> issubclass(CFDBlowUp, CFDError), issubclass(CheckpointError, CFDError)
+    (True, True)
+    >>> issubclass(CFDError, RuntimeError)
+    True
+    """
 
 
 class CFDBlowUp(CFDError):
@@ -22,6 +41,36 @@ class CFDBlowUp(CFDError):
         ``(x, y)`` of the worst cell.
     reason : str
         What was detected.
+
+    See Also
+    --------
+    nhswim.cfd.CFDError : The base class.
+    nhswim.cfd.Solver : Raises it from ``step`` (its ``cfl_max``).
+
+    Examples
+    --------
+    The 16 x 16 periodic Taylor-Green vortex stepped with ``dt = 1``: the
+    Courant number ``dt (|u|/dx + |v|/dy)`` is at most ``dt max|sin(x + y)|
+    / h = 16/(2 pi) = 2.5`` at the start and about 2 after the step, above
+    the default limit ``cfl_max = 1.5``, so the first step raises:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import BoundaryConditions, CFDBlowUp, Grid, Solver, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 2 * np.pi, periodic=True)
+    >>> bc = BoundaryConditions("periodic", "periodic", "periodic", "periodic")
+    >>> solver = Solver(Grid(ax, ax), bc, nu=0.1, dt=1.0)
+    >>> s = solver.state_from_functions(lambda x, y: np.sin(x) * np.cos(y),
+    ...                                 lambda x, y: -np.cos(x) * np.sin(y))
+    >>> try:
+    ...     solver.step(s)
+    ... except CFDBlowUp as exc:
+    ...     print(exc.step, exc.time, exc.reason[:18])
+    1 1.0 Courant number 2.0
+
+    Built by hand, the message names the step, time and place:
+
+    >>> print(CFDBlowUp(3, 0.25, (1.0, -0.5), "non-finite velocity"))
+    blow-up at step 3, t = 0.25, (x, y) = (1, -0.5): non-finite velocity
     """
 
     def __init__(self, step: int, time: float, location: tuple[float, float], reason: str):
@@ -36,4 +85,24 @@ class CFDBlowUp(CFDError):
 
 
 class CheckpointError(CFDError):
-    """A checkpoint is missing, corrupt (checksum mismatch) or unreadable."""
+    """A checkpoint is missing, corrupt (checksum mismatch) or unreadable.
+
+    See Also
+    --------
+    nhswim.cfd.CFDError : The base class.
+    nhswim.cfd.resume : Raises it when no checkpoint of the folder verifies.
+    nhswim.cfd.run_status : Names the checkpoint a resume would start from.
+
+    Examples
+    --------
+    A folder without checkpoints cannot be resumed:
+
+    >>> import tempfile
+    >>> from nhswim.cfd import CFDError, CheckpointError, resume
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     try:
+    ...         resume(folder, progress=False)
+    ...     except CheckpointError as exc:
+    ...         print(type(exc).__name__, isinstance(exc, CFDError), "verifies" in str(exc))
+    CheckpointError True True
+    """

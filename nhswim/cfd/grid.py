@@ -71,6 +71,31 @@ class Axis:
         Cell widths ``faces[1:] - faces[:-1]``, shape ``(n,)``.
     centres : ndarray
         Cell centres, shape ``(n,)``.
+
+    Raises
+    ------
+    ValueError
+        If ``faces`` has fewer than 3 points or is not strictly increasing,
+        or a periodic axis is not uniform.
+
+    See Also
+    --------
+    nhswim.cfd.uniform_axis : Equal cells.
+    nhswim.cfd.mapped_axis : Cells clustered smoothly towards both ends.
+    nhswim.cfd.stretched_axis : A fine region and geometric growth.
+    nhswim.cfd.Grid : Two axes make a grid.
+
+    Examples
+    --------
+    Three cells of widths 0.5, 1 and 1.5; the centres are the mid-points of
+    the faces, and neighbouring widths differ by at most a factor 2:
+
+    >>> from nhswim.cfd import Axis
+    >>> ax = Axis([0.0, 0.5, 1.5, 3.0])
+    >>> ax.n, ax.length, ax.uniform, ax.max_ratio
+    (3, 3.0, False, 2.0)
+    >>> ax.widths.tolist(), ax.centres.tolist()
+    ([0.5, 1.0, 1.5], [0.25, 1.0, 2.25])
     """
 
     faces: np.ndarray
@@ -161,6 +186,31 @@ class Grid:
     ----------
     x, y : Axis
         The streamwise and transverse axes.
+
+    See Also
+    --------
+    nhswim.cfd.Axis : One direction.
+    nhswim.cfd.uniform_axis : The simplest axis.
+    nhswim.cfd.slot_car_grid : The named grids of the slot-car domain.
+    nhswim.cfd.cylinder_grid : The grids of the cylinder domain.
+    nhswim.cfd.Solver : Steps a flow on a grid.
+
+    Examples
+    --------
+    On a 4 x 2 grid of ``[0, 2] x [0, 1]`` the pressure has one value per
+    cell, ``u`` one per x face (5 x 2) and ``v`` one per y face (4 x 3); the
+    cell areas add up to the area of the domain:
+
+    >>> from nhswim.cfd import Grid, uniform_axis
+    >>> g = Grid(uniform_axis(4, 0.0, 2.0), uniform_axis(2, 0.0, 1.0))
+    >>> g.shape, g.u_shape, g.v_shape
+    ((4, 2), (5, 2), (4, 3))
+    >>> float(g.cell_areas.sum())
+    2.0
+    >>> g.describe()
+    '8 cells: x 4 uniform [0, 2] dmin=0.5; y 2 uniform [0, 1] dmin=0.5'
+    >>> Grid.from_dict(g.to_dict()) == g
+    True
     """
 
     x: Axis
@@ -229,6 +279,41 @@ def uniform_axis(n: int, lo: float, hi: float, *, periodic: bool = False) -> Axi
         End positions (reference-length units), ``hi > lo``.
     periodic : bool
         Wrap the axis around.
+
+    Returns
+    -------
+    Axis
+        Faces ``lo + k (hi - lo)/n``, ``k = 0 .. n``.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not an integer in ``[2, 1e7]`` or ``hi <= lo``.
+
+    See Also
+    --------
+    nhswim.cfd.mapped_axis : Smoothly clustered towards both ends.
+    nhswim.cfd.stretched_axis : A fine region and geometric growth.
+    nhswim.cfd.Axis : What is returned.
+    nhswim.cfd.Grid : Two axes make a grid.
+
+    Examples
+    --------
+    Eight cells on ``[0, 2]`` have spacing ``2/8 = 0.25`` and their first
+    centres at 0.125 and 0.375:
+
+    >>> from nhswim.cfd import uniform_axis
+    >>> ax = uniform_axis(8, 0.0, 2.0)
+    >>> float(ax.widths[0]), ax.centres[:2].tolist(), ax.uniform
+    (0.25, [0.125, 0.375], True)
+
+    A periodic axis of the Taylor-Green square ``[0, 2 pi]`` with 8 cells has
+    spacing ``pi/4``:
+
+    >>> import math
+    >>> ax = uniform_axis(8, 0.0, 2 * math.pi, periodic=True)
+    >>> ax.periodic, round(ax.min_spacing, 6), round(math.pi / 4, 6)
+    (True, 0.785398, 0.785398)
     """
     _check("n", n, 2, 10**7, integer=True)
     if not hi > lo:
@@ -253,6 +338,39 @@ def mapped_axis(n: int, lo: float, hi: float, strength: float = 0.5) -> Axis:
         End positions.
     strength : float
         Clustering amplitude ``a`` in ``[0, 0.95]`` (0 gives a uniform axis).
+
+    Returns
+    -------
+    Axis
+        The clustered axis (never periodic).
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not an integer in ``[2, 1e7]``, ``strength`` is outside
+        ``[0, 0.95]`` or ``hi <= lo``.
+
+    See Also
+    --------
+    nhswim.cfd.uniform_axis : Equal cells.
+    nhswim.cfd.stretched_axis : A fine region and geometric growth.
+    nhswim.cfd.Axis : What is returned.
+
+    Examples
+    --------
+    From the map, the first cell of ``n`` has the width ``(1 - a sin(2 pi/n)
+    / (2 pi/n))`` times the mean; for ``n = 16`` and ``a = 0.5`` that is
+    0.512752, and the cell in the middle is as much wider than the mean
+    (1.487248):
+
+    >>> import math
+    >>> from nhswim.cfd import mapped_axis
+    >>> ax = mapped_axis(16, 0.0, 1.0, strength=0.5)
+    >>> mean = 1.0 / 16
+    >>> round(float(ax.widths[0]) / mean, 6), round(float(ax.widths[7]) / mean, 6)
+    (0.512752, 1.487248)
+    >>> round(1 - 0.5 * math.sin(2 * math.pi / 16) / (2 * math.pi / 16), 6)
+    0.512752
     """
     _check("n", n, 2, 10**7, integer=True)
     _check("strength", strength, 0.0, 0.95)
@@ -317,11 +435,38 @@ def stretched_axis(
     d_min : float
         Spacing in the fine region.
 
+    Returns
+    -------
+    Axis
+        The stretched axis (never periodic).
+
     Raises
     ------
     ValueError
         If the fine region needs more than ``n`` cells, or the growth ratio
         needed exceeds 1.2 (too few cells for the far field).
+
+    See Also
+    --------
+    nhswim.cfd.uniform_axis : Equal cells.
+    nhswim.cfd.mapped_axis : Smoothly clustered towards both ends.
+    nhswim.cfd.Resolution : A grid of two stretched axes.
+    nhswim.cfd.slot_car_grid : The named stretched grids of the slot car.
+
+    Examples
+    --------
+    48 cells on ``[-2, 3]`` with cells of 0.05 on ``[0, 1]``: the fine region
+    takes ``1/0.05 = 20`` equal cells, the other 28 grow geometrically to
+    both ends, with neighbouring widths within a factor 1.2:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import stretched_axis
+    >>> ax = stretched_axis(48, -2.0, 3.0, 0.0, 1.0, 0.05)
+    >>> fine = (ax.centres > 0.0) & (ax.centres < 1.0)
+    >>> ax.n, int(fine.sum()), round(ax.min_spacing, 12), (ax.lo, ax.hi)
+    (48, 20, 0.05, (-2.0, 3.0))
+    >>> bool(np.allclose(ax.widths[fine], 0.05)), 1.0 < ax.max_ratio <= 1.2
+    (True, True)
     """
     _check("n", n, 4, 10**7, integer=True)
     if not (lo <= fine_lo < fine_hi <= hi):
@@ -395,6 +540,26 @@ class Resolution:
         the origin and the flow goes in +x.
     fine : tuple of float
         ``(x0, x1, y0, y1)`` of the uniform fine box around body 2 and the fin.
+
+    See Also
+    --------
+    nhswim.cfd.slot_car_grid : The grid of a named resolution.
+    nhswim.cfd.stretched_axis : The axes of :meth:`build`.
+    nhswim.cfd.Grid : What :meth:`build` returns.
+
+    Examples
+    --------
+    A coarse grid of the slot-car domain with cells of ``0.05 L`` in a fine
+    box of ``L x 0.6 L``:
+
+    >>> from nhswim.cfd import Resolution
+    >>> res = Resolution("tiny", 80, 64, 0.05, (-4.0, 12.0, -8.0, 8.0),
+    ...                  (0.0, 1.0, -0.3, 0.3))
+    >>> g = res.build()
+    >>> g.shape, round(g.min_spacing, 12), (g.x.lo, g.x.hi, g.y.lo, g.y.hi)
+    ((80, 64), 0.05, (-4.0, 12.0, -8.0, 8.0))
+    >>> max(g.x.max_ratio, g.y.max_ratio) <= 1.2
+    True
     """
 
     name: str
@@ -436,7 +601,7 @@ RESOLUTIONS: dict[str, Resolution] = {
 
 
 def slot_car_grid(name: str) -> Grid:
-    """Grid of a named resolution from :data:`RESOLUTIONS`.
+    """Grid of a named resolution from ``nhswim.cfd.grid.RESOLUTIONS``.
 
     Parameters
     ----------
@@ -446,6 +611,35 @@ def slot_car_grid(name: str) -> Grid:
         halves medium's spacing in the same fine box) or ``R1, R2, R3``
         (the paper's 1000x700, 1600x1100 and 2000x1500 grids with minimum
         spacing 0.0012, 0.0007 and 0.0003 L).
+
+    Returns
+    -------
+    Grid
+        The stretched grid of the domain ``[-4, 12] x [-8, 8] L`` (the anchor,
+        the mid-point of body 1, at the origin).
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not a known resolution.
+
+    See Also
+    --------
+    nhswim.cfd.Resolution : How each named grid is built.
+    nhswim.cfd.stretched_axis : The axes of the grid.
+    nhswim.cfd.slotcar_case : The slot-car cases that run on these grids.
+
+    Examples
+    --------
+    The coarsest grid, C0: 160 x 112 cells with a minimum spacing of
+    ``0.02 L`` on the domain ``[-4, 12] x [-8, 8] L``:
+
+    >>> from nhswim.cfd import slot_car_grid
+    >>> g = slot_car_grid("C0")
+    >>> g.shape, round(g.min_spacing, 12)
+    ((160, 112), 0.02)
+    >>> (g.x.lo, g.x.hi, g.y.lo, g.y.hi)
+    (-4.0, 12.0, -8.0, 8.0)
     """
     if name not in RESOLUTIONS:
         raise ValueError(f"resolution = {name!r} is not one of {sorted(RESOLUTIONS)}")
