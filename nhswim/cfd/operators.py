@@ -64,6 +64,39 @@ class Op1D:
         and the last row (the part of ``D`` that moves to the right-hand side).
     spacing : float or None
         The constant node spacing when the nodes are uniform, else None.
+
+    See Also
+    --------
+    nhswim.cfd.centre_operator : The operator on the cell centres of an axis.
+    nhswim.cfd.face_operator : The operator on the cell faces of an axis.
+    nhswim.cfd.make_solver : 2-D elliptic solvers built from two of them.
+
+    Examples
+    --------
+    On 8 uniform cells of ``[0, 1]`` with Neumann ends, ``f = x^2 (3 - 2 x)``
+    (zero slope at both ends) has ``f'' = 6 - 12 x``.  The centred second
+    difference is exact for a cubic in every interior row; the two end rows,
+    which use the zero flux of the boundary face, are off by
+    ``h f^(3) / 24 = -/+ 0.0625``:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(8, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> op.n, op.singular, op.fast_kind, op.spacing
+    (8, True, 'dct2', 0.125)
+    >>> x = ax.centres
+    >>> err = op.dense() @ (x**2 * (3 - 2 * x)) - (6 - 12 * x)
+    >>> float(np.abs(err[1:-1]).max()) < 1e-12, np.round(err[[0, -1]], 6).tolist()
+    (True, [-0.0625, 0.0625])
+
+    The eigenvalues of the DCT modes are ``-(4/h^2) sin^2(pi k/(2 n))``
+    (``k = 0``, the constant, is the null space); for ``k = 1``:
+
+    >>> round(float(op.fast_eigenvalues()[1]), 5)
+    -9.74342
+    >>> round(float(-(4 / 0.125**2) * np.sin(np.pi / 16) ** 2), 5)
+    -9.74342
     """
 
     lower: np.ndarray
@@ -154,6 +187,41 @@ def centre_operator(axis: Axis, lo: str, hi: str) -> Op1D:
         End conditions: ``"neumann"`` (zero flux through the boundary face),
         ``"dirichlet_ghost"`` (value prescribed on the boundary face through a
         mirrored ghost cell, ``f_ghost = 2 f_b - f_0``) or ``"periodic"``.
+
+    Returns
+    -------
+    Op1D
+        ``n`` unknowns, the cell centres; ``weights`` are the cell widths.
+
+    Raises
+    ------
+    ValueError
+        If an end condition is unknown or ``"dirichlet_node"``, or
+        ``"periodic"`` is not given at both ends of a periodic axis.
+
+    See Also
+    --------
+    nhswim.cfd.face_operator : The same on the faces.
+    nhswim.cfd.Op1D : What is returned.
+    nhswim.cfd.BoundaryConditions : Chooses the ends from the side kinds.
+
+    Examples
+    --------
+    On a periodic uniform axis ``cos x`` is an eigenvector of the second
+    difference, with the eigenvalue ``-(4/h^2) sin^2(h/2)`` (the exact
+    ``-1`` to second order in ``h``); for 16 cells of ``[0, 2 pi]``:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 2 * np.pi, periodic=True)
+    >>> op = centre_operator(ax, "periodic", "periodic")
+    >>> f = np.cos(ax.centres)
+    >>> ratio = (op.dense() @ f) / f
+    >>> float(np.ptp(ratio)) < 1e-12, round(float(ratio[0]), 6)
+    (True, -0.987215)
+    >>> h = 2 * np.pi / 16
+    >>> round(float(-(4 / h**2) * np.sin(h / 2) ** 2), 6)
+    -0.987215
     """
     lo, hi = _end_kind(lo), _end_kind(hi)
     if (lo == "periodic") != (hi == "periodic") or (lo == "periodic") != axis.periodic:
@@ -192,6 +260,47 @@ def face_operator(axis: Axis) -> Op1D:
     On a periodic axis the unknowns are faces ``0 .. n-1``; otherwise they are
     the interior faces ``1 .. n-1`` and the two boundary faces carry
     prescribed values (``"dirichlet_node"`` at both ends).
+
+    Parameters
+    ----------
+    axis : Axis
+        The axis whose faces are the nodes.
+
+    Returns
+    -------
+    Op1D
+        ``n`` (periodic) or ``n - 1`` unknowns; ``weights`` are the distances
+        between neighbouring cell centres, and ``bc_coef`` the coefficients
+        of the two boundary values.
+
+    See Also
+    --------
+    nhswim.cfd.centre_operator : The same on the cell centres.
+    nhswim.cfd.Op1D : What is returned.
+
+    Examples
+    --------
+    On the faces the second difference of ``x^2`` is exactly 2 even on a
+    non-uniform axis, once the prescribed boundary values are added through
+    ``bc_coef`` (8 cells of ``[0, 1]`` clustered by
+    :func:`~nhswim.cfd.mapped_axis`):
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import face_operator, mapped_axis
+    >>> ax = mapped_axis(8, 0.0, 1.0, strength=0.5)
+    >>> op = face_operator(ax)
+    >>> f = ax.faces**2
+    >>> d2 = op.dense() @ f[1:-1]
+    >>> d2[0] += op.bc_coef[0] * f[0]
+    >>> d2[-1] += op.bc_coef[1] * f[-1]
+    >>> op.n, op.ends, np.round(d2, 10).tolist()
+    (7, ('dirichlet_node', 'dirichlet_node'), [2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0])
+
+    ``weights * D`` is symmetric (what the fast solvers rely on):
+
+    >>> t = op.weights[:, None] * op.dense()
+    >>> float(np.abs(t - t.T).max()) < 1e-12
+    True
     """
     w_cells = axis.widths
     if axis.periodic:
