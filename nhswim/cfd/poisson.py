@@ -62,7 +62,48 @@ _WORKERS = max(1, int(os.environ.get("NHSWIM_CFD_THREADS", 0)) or os.cpu_count()
 
 @runtime_checkable
 class PressureSolver(Protocol):
-    """Interface of every elliptic solver: ``x = solver.solve(r)``."""
+    """Interface of every elliptic solver: ``x = solver.solve(r)``.
+
+    Attributes
+    ----------
+    name : str
+        Short name of the method (``"dct2"``, ``"dst2"``, ``"dst1"``,
+        ``"eig"``, ``"splu"`` or ``"spsolve"``).
+    shape : tuple of int
+        Shape ``(nx, ny)`` of the unknowns and of the right-hand side.
+
+    See Also
+    --------
+    nhswim.cfd.make_solver : Builds the right implementation.
+    nhswim.cfd.SeparableSolver : Fast diagonalisation (the default).
+    nhswim.cfd.SparseLUSolver : Sparse LU, factorised once.
+    nhswim.cfd.SpsolveSolver : Sparse solve on every call (the baseline).
+
+    Examples
+    --------
+    Every method is a ``PressureSolver`` (a runtime-checkable protocol) and
+    gives the same solution of the singular Neumann Poisson problem up to
+    its free constant (``p`` has zero mean, and so does its Laplacian):
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> x, y = np.meshgrid(ax.centres, ax.centres, indexing="ij")
+    >>> p = np.cos(np.pi * x) * np.cos(np.pi * y)
+    >>> from nhswim.cfd import PressureSolver, make_solver
+    >>> sols = []
+    >>> for method in ("auto", "splu", "spsolve"):
+    ...     solver = make_solver(op, op, method=method)
+    ...     q = solver.solve(-2 * np.pi**2 * p)
+    ...     sols.append(q - q.mean())
+    ...     print(solver.name, solver.shape, isinstance(solver, PressureSolver))
+    dct2 (16, 16) True
+    splu (16, 16) True
+    spsolve (16, 16) True
+    >>> float(max(np.abs(s - sols[0]).max() for s in sols)) < 1e-12
+    True
+    """
 
     name: str
     shape: tuple[int, int]
@@ -115,6 +156,55 @@ class SeparableSolver:
     none with a fast transform) and one Thomas factorisation of ``n_t x n_k``
     entries; memory 16 bytes per unknown.  :meth:`set_shift` refactorises only
     the tridiagonal part (used when the time step changes).
+
+    See Also
+    --------
+    nhswim.cfd.make_solver : Chooses this solver unless told otherwise.
+    nhswim.cfd.SparseLUSolver : The same problem by sparse LU.
+    nhswim.cfd.PressureSolver : The interface.
+    nhswim.cfd.Op1D : The 1-D operators along x and y.
+
+    Examples
+    --------
+    ``cos(pi x) cos(pi y)`` sampled at the cell centres of 16 x 16 uniform
+    cells of the unit square is an eigenvector of the Neumann operator,
+    ``D_x (+) D_y`` times it is ``2 lam`` times it with ``lam = -(4/h^2)
+    sin^2(pi h/2) = -9.837936`` (``h = 1/16``), so the Helmholtz problem with
+    the shift ``-100`` and the right-hand side ``(2 lam - 100) p`` has the
+    solution ``p`` to round-off:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> x, y = np.meshgrid(ax.centres, ax.centres, indexing="ij")
+    >>> p = np.cos(np.pi * x) * np.cos(np.pi * y)
+    >>> lam = -(4 * 16**2) * np.sin(np.pi / 32) ** 2
+    >>> round(float(lam), 6)
+    -9.837936
+    >>> from nhswim.cfd import SeparableSolver
+    >>> solver = SeparableSolver(op, op, shift=-100.0)
+    >>> solver.name, solver.describe()
+    ('dct2', 'fast DCT2 along y, batched Thomas along x')
+    >>> float(np.abs(solver.solve((2 * lam - 100.0) * p) - p).max()) < 1e-12
+    True
+
+    A new shift refactorises only the tridiagonal part; with the shift
+    ``-50`` the same right-hand side gives ``p`` scaled by ``(2 lam - 100)
+    / (2 lam - 50)``:
+
+    >>> solver.set_shift(-50.0)
+    >>> q = solver.solve((2 * lam - 100.0) * p)
+    >>> round(float(q[0, 0] / p[0, 0]), 6), round(float((2 * lam - 100) / (2 * lam - 50)), 6)
+    (1.717609, 1.717609)
+
+    On a stretched axis no fast transform applies and dense eigenvectors
+    are used along one direction:
+
+    >>> from nhswim.cfd import mapped_axis
+    >>> om = centre_operator(mapped_axis(16, 0.0, 1.0, 0.5), "neumann", "neumann")
+    >>> SeparableSolver(om, om).describe()
+    'dense eigenvectors along y, batched Thomas along x'
     """
 
     def __init__(self, opx: Op1D, opy: Op1D, shift: float = 0.0, *, force_eig: bool = False):
@@ -299,7 +389,49 @@ class _SparseBase:
 
 
 class SparseLUSolver(_SparseBase):
-    """Sparse LU (SuperLU) of the assembled operator, factorised once."""
+    """Sparse LU (SuperLU) of the assembled operator, factorised once.
+
+    Parameters
+    ----------
+    opx, opy : Op1D
+        Operators along x and y.
+    shift : float
+        The constant diagonal shift (1/length^2); 0 for the Poisson equation
+        (whose singular all-Neumann or periodic form is made unique by
+        replacing the last equation with ``x_last = 0``).
+
+    See Also
+    --------
+    nhswim.cfd.make_solver : Builds it for ``method="splu"``.
+    nhswim.cfd.SeparableSolver : The fast default.
+    nhswim.cfd.SpsolveSolver : The same matrix, refactorised every call.
+    nhswim.cfd.PressureSolver : The interface.
+
+    Examples
+    --------
+    ``cos(pi x) cos(pi y)`` sampled at the cell centres of 16 x 16 uniform
+    cells of the unit square is an eigenvector of the Neumann operator,
+    ``D_x (+) D_y`` times it is ``2 lam`` times it with ``lam = -(4/h^2)
+    sin^2(pi h/2) = -9.837936`` (``h = 1/16``), so the Helmholtz problem with
+    the shift ``-100`` and the right-hand side ``(2 lam - 100) p`` has the
+    solution ``p`` to round-off:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> x, y = np.meshgrid(ax.centres, ax.centres, indexing="ij")
+    >>> p = np.cos(np.pi * x) * np.cos(np.pi * y)
+    >>> lam = -(4 * 16**2) * np.sin(np.pi / 32) ** 2
+    >>> round(float(lam), 6)
+    -9.837936
+    >>> from nhswim.cfd import SparseLUSolver
+    >>> solver = SparseLUSolver(op, op, shift=-100.0)
+    >>> solver.name, solver.shape
+    ('splu', (16, 16))
+    >>> float(np.abs(solver.solve((2 * lam - 100.0) * p) - p).max()) < 1e-12
+    True
+    """
 
     name = "splu"
 
@@ -317,7 +449,46 @@ class SparseLUSolver(_SparseBase):
 
 
 class SpsolveSolver(_SparseBase):
-    """The straightforward baseline: :func:`scipy.sparse.linalg.spsolve` on every call."""
+    """The straightforward baseline: :func:`scipy.sparse.linalg.spsolve` on every call.
+
+    Parameters
+    ----------
+    opx, opy : Op1D
+        Operators along x and y.
+    shift : float
+        The constant diagonal shift (1/length^2); 0 for the Poisson equation.
+
+    See Also
+    --------
+    nhswim.cfd.make_solver : Builds it for ``method="spsolve"``.
+    nhswim.cfd.SparseLUSolver : The same matrix, factorised once.
+    nhswim.cfd.bench_step : Compares the solver's step with this baseline.
+
+    Examples
+    --------
+    ``cos(pi x) cos(pi y)`` sampled at the cell centres of 16 x 16 uniform
+    cells of the unit square is an eigenvector of the Neumann operator,
+    ``D_x (+) D_y`` times it is ``2 lam`` times it with ``lam = -(4/h^2)
+    sin^2(pi h/2) = -9.837936`` (``h = 1/16``), so the Helmholtz problem with
+    the shift ``-100`` and the right-hand side ``(2 lam - 100) p`` has the
+    solution ``p`` to round-off:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> x, y = np.meshgrid(ax.centres, ax.centres, indexing="ij")
+    >>> p = np.cos(np.pi * x) * np.cos(np.pi * y)
+    >>> lam = -(4 * 16**2) * np.sin(np.pi / 32) ** 2
+    >>> round(float(lam), 6)
+    -9.837936
+    >>> from nhswim.cfd import SpsolveSolver
+    >>> solver = SpsolveSolver(op, op, shift=-100.0)
+    >>> solver.name
+    'spsolve'
+    >>> float(np.abs(solver.solve((2 * lam - 100.0) * p) - p).max()) < 1e-12
+    True
+    """
 
     name = "spsolve"
 
@@ -347,6 +518,46 @@ def make_solver(opx: Op1D, opy: Op1D, shift: float = 0.0, method: str = "auto"):
     Returns
     -------
     PressureSolver
+        A :class:`~nhswim.cfd.SeparableSolver` for ``"auto"`` and ``"eig"``,
+        a :class:`~nhswim.cfd.SparseLUSolver` or a
+        :class:`~nhswim.cfd.SpsolveSolver`.
+
+    Raises
+    ------
+    ValueError
+        If ``method`` is not one of the four names.
+
+    See Also
+    --------
+    nhswim.cfd.PressureSolver : The interface of what is returned.
+    nhswim.cfd.centre_operator : The operators of the pressure.
+    nhswim.cfd.face_operator : The operators of the normal velocity.
+    nhswim.cfd.Solver : Builds its Poisson and Helmholtz solvers here.
+
+    Examples
+    --------
+    The manufactured solution ``p = cos(pi x) cos(pi y)`` of ``lap p = -2
+    pi^2 p`` with Neumann walls on 16 x 16 cells of the unit square.  The
+    sampled ``p`` is an eigenvector of the discrete operator, so the
+    discrete solution is ``p`` times ``r = (pi h/2)^2 / sin^2(pi h/2)`` and
+    its largest error is ``(r - 1) cos^2(pi/32) = 0.003188`` (second order,
+    ``pi^2 h^2/12`` relative):
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> x, y = np.meshgrid(ax.centres, ax.centres, indexing="ij")
+    >>> p = np.cos(np.pi * x) * np.cos(np.pi * y)
+    >>> from nhswim.cfd import make_solver
+    >>> solver = make_solver(op, op)
+    >>> q = solver.solve(-2 * np.pi**2 * p)
+    >>> q -= q.mean()  # the free constant of the Neumann problem
+    >>> solver.name, round(float(np.abs(q - p).max()), 6)
+    ('dct2', 0.003188)
+    >>> th = np.pi / 32
+    >>> round(float(((th / np.sin(th)) ** 2 - 1) * np.cos(th) ** 2), 6)
+    0.003188
     """
     if method not in SOLVER_METHODS:
         raise ValueError(f"pressure_solver = {method!r} is not one of {SOLVER_METHODS}")
