@@ -82,6 +82,35 @@ class FlowState:
         Convection terms ``div(u u)`` of the last step (Adams-Bashforth history).
     inflow : float
         Inflow speed ``U(t)`` in force at time ``t``.
+
+    See Also
+    --------
+    nhswim.cfd.Solver : Builds states (``state_from_functions``) and steps them.
+    nhswim.cfd.write_snapshot : Writes a state's fields to a NetCDF file.
+    nhswim.cfd.run_case : Runs a case and checkpoints its state.
+
+    Examples
+    --------
+    A state at rest on a 4 x 3 grid: ``u`` on the 5 x 3 x faces, ``v`` on the
+    4 x 4 y faces, ``p`` in the 4 x 3 cells:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import FlowState, Grid, uniform_axis
+    >>> g = Grid(uniform_axis(4, 0.0, 1.0), uniform_axis(3, 0.0, 1.0))
+    >>> s = FlowState(u=np.zeros(g.u_shape), v=np.zeros(g.v_shape), p=np.zeros(g.shape))
+    >>> s.u.shape, s.v.shape, s.p.shape, s.t, s.step, s.hu_prev is None
+    ((5, 3), (4, 4), (4, 3), 0.0, 0, True)
+
+    After a step of a :class:`~nhswim.cfd.Solver` the time, the step count
+    and the Adams-Bashforth history are filled in:
+
+    >>> from nhswim.cfd import BoundaryConditions, Solver
+    >>> bc = BoundaryConditions("wall", "wall", "wall", "wall",
+    ...                         wall_velocity=(0.0, 0.0, 0.0, 1.0))
+    >>> solver = Solver(g, bc, nu=0.1, dt=0.01)
+    >>> s = solver.step(s)
+    >>> s.t, s.step, s.dt_prev, s.hu_prev.shape
+    (0.01, 1, 0.01, (5, 3))
     """
 
     u: np.ndarray
@@ -143,6 +172,54 @@ class Solver:
         Wall time per stage accumulated by :meth:`step` (``explicit``,
         ``body``, ``helmholtz``, ``poisson``, ``rest``, s) and the same on the
         process CPU clock in ``timers.cpu``; ``timers.reset()`` zeroes them.
+
+    Raises
+    ------
+    ValueError
+        If the periodicity of ``bc`` and ``grid`` disagree, or ``nu``,
+        ``cfl``, ``fourier``, ``dt`` or ``cfl_max`` is out of its range.
+
+    See Also
+    --------
+    nhswim.cfd.FlowState : The state it steps.
+    nhswim.cfd.Grid : The grid.
+    nhswim.cfd.BoundaryConditions : The sides.
+    nhswim.cfd.set_backend : NumPy or compiled kernels for new solvers.
+    nhswim.cfd.build_case : Builds a solver and its state from a case.
+    nhswim.cfd.CFDBlowUp : Raised by :meth:`step` when the flow blows up.
+
+    Examples
+    --------
+    The Taylor-Green vortex ``u = sin x cos y``, ``v = -cos x sin y`` on the
+    periodic square ``[0, 2 pi]^2`` decays as ``exp(-2 nu t)`` (``k^2 = 2``).
+    On 16 x 16 cells the discrete mode decays with the discrete wavenumber
+    ``k_h^2 = 2 (4/h^2) sin^2(h/2) = 1.974430`` (``h = 2 pi/16``); ten steps
+    of 0.05 at ``nu = 0.1`` reproduce ``exp(-nu k_h^2 t)`` at ``t = 0.5`` to
+    the time error of the scheme, well below the spatial difference from
+    ``exp(-2 nu t)``:
+
+    >>> import math
+    >>> import numpy as np
+    >>> from nhswim.cfd import BoundaryConditions, Grid, Solver, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 2 * np.pi, periodic=True)
+    >>> bc = BoundaryConditions("periodic", "periodic", "periodic", "periodic")
+    >>> solver = Solver(Grid(ax, ax), bc, nu=0.1, dt=0.05)
+    >>> s = solver.state_from_functions(lambda x, y: np.sin(x) * np.cos(y),
+    ...                                 lambda x, y: -np.cos(x) * np.sin(y))
+    >>> u0 = np.abs(s.u).max()
+    >>> s = solver.advance(s, 0.5)
+    >>> s.step, s.t
+    (10, 0.5)
+    >>> h = 2 * math.pi / 16
+    >>> kh2 = 2 * (4 / h**2) * math.sin(h / 2) ** 2
+    >>> print(f"{np.abs(s.u).max() / u0:.4f} {math.exp(-0.1 * kh2 * 0.5):.4f} "
+    ...       f"{math.exp(-2 * 0.1 * 0.5):.4f}")
+    0.9060 0.9060 0.9048
+
+    The projection keeps the velocity divergence-free to round-off:
+
+    >>> solver.diagnostics(s)["max_divergence"] < 1e-12
+    True
     """
 
     def __init__(
