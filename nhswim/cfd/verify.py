@@ -36,7 +36,36 @@ __all__ = [
 
 
 def observed_orders(sizes, errors) -> list[float]:
-    """Observed orders ``log(e_k/e_{k+1}) / log(s_k/s_{k+1})`` between successive runs."""
+    """Observed orders ``log(e_k/e_{k+1}) / log(s_k/s_{k+1})`` between successive runs.
+
+    Parameters
+    ----------
+    sizes : array_like
+        Grid spacings or time steps of the runs, at least two.
+    errors : array_like
+        Their errors, positive, in the same order.
+
+    Returns
+    -------
+    list of float
+        One order fewer than runs.
+
+    See Also
+    --------
+    nhswim.cfd.taylor_green_space : Orders in space.
+    nhswim.cfd.taylor_green_time : Orders in time.
+
+    Examples
+    --------
+    Errors that fall by 4 each time the spacing halves are second order,
+    by 8 third order:
+
+    >>> from nhswim.cfd.verify import observed_orders
+    >>> observed_orders([0.1, 0.05, 0.025], [4e-3, 1e-3, 2.5e-4])
+    [2.0, 2.0]
+    >>> [round(q, 6) for q in observed_orders([0.2, 0.1], [8e-3, 1e-3])]
+    [3.0]
+    """
     s, e = np.asarray(sizes, float), np.asarray(errors, float)
     return [float(v) for v in np.log(e[:-1] / e[1:]) / np.log(s[:-1] / s[1:])]
 
@@ -68,6 +97,37 @@ def taylor_green_errors(n: int, *, box: bool = False, semi_discrete: bool = Fals
         ``err_u`` (max norm of the x-velocity error), ``err_v``, ``err_l2``
         (area-weighted RMS of both components), ``err_p`` (max error of the
         pressure at ``t - dt/2`` after removing means), ``max_divergence``.
+
+    See Also
+    --------
+    nhswim.cfd.taylor_green_space : Errors on a sequence of grids.
+    nhswim.cfd.taylor_green_time : Errors for a sequence of time steps.
+    nhswim.cfd.case_config : The options of the ``taylor-green`` case.
+    nhswim.cfd.Solver : What is run.
+
+    Examples
+    --------
+    On 16 x 16 cells the discrete vortex decays at ``exp(-nu k_h^2 t)`` with
+    ``k_h^2 = 2 (4/h^2) sin^2(h/2)`` instead of ``exp(-2 nu t)``, so at
+    ``t = 0.2`` (``nu = 0.1``, 4 steps of 0.05) the error of ``u`` is the
+    difference of the two decays times the largest sampled ``|u|``,
+    ``cos(h/2)`` (an x face at ``x = pi/2``, a cell centre at ``y = h/2``):
+
+    >>> import math
+    >>> from nhswim.cfd import taylor_green_errors
+    >>> r = taylor_green_errors(16, t_end=0.2, dt=0.05)
+    >>> r["steps"], round(r["h"], 6), r["max_divergence"] < 1e-12
+    (4, 0.392699, True)
+    >>> h, nu, t = 2 * math.pi / 16, 0.1, 0.2
+    >>> kh2 = 2 * (4 / h**2) * math.sin(h / 2) ** 2
+    >>> est = abs(math.exp(-nu * kh2 * t) - math.exp(-2 * nu * t)) * math.cos(h / 2)
+    >>> print(f"{r['err_u']:.6f} {est:.6f}")
+    0.000482 0.000482
+
+    Against the semi-discrete solution only the time error remains:
+
+    >>> taylor_green_errors(16, t_end=0.2, dt=0.05, semi_discrete=True)["err_u"] < 1e-6
+    True
     """
     cfg = case_config(_tg_case(box), n=n, **overrides)
     solver, s = build_case(cfg)
@@ -113,12 +173,36 @@ def taylor_green_errors(n: int, *, box: bool = False, semi_discrete: bool = Fals
 def taylor_green_space(ns=(16, 32, 64), *, box: bool = False, **overrides) -> dict:
     """Spatial convergence at fixed CFL (so ``dt`` scales with ``h``, and both errors as h^2).
 
+    Parameters
+    ----------
+    ns : sequence of int
+        Cells per direction of the grids, coarse to fine.
+    box : bool
+        The free-slip box on a stretched grid instead of the periodic square.
+    **overrides
+        Case options passed to :func:`~nhswim.cfd.taylor_green_errors`.
+
     Returns
     -------
     dict
         ``n``, ``runs`` (the per-grid dicts of :func:`taylor_green_errors`),
         ``order_u`` / ``order_l2`` / ``order_p`` (observed orders between
         successive grids).
+
+    See Also
+    --------
+    nhswim.cfd.taylor_green_errors : One grid.
+    nhswim.cfd.taylor_green_time : Convergence in time.
+
+    Examples
+    --------
+    Halving the spacing from 8 to 16 cells divides the RMS velocity error by
+    about 4, second order:
+
+    >>> from nhswim.cfd import taylor_green_space
+    >>> r = taylor_green_space((8, 16), t_end=0.2)
+    >>> r["n"], round(r["order_l2"][0], 1)
+    ([8, 16], 2.0)
     """
     runs = [taylor_green_errors(int(n), box=box, **overrides) for n in ns]
     h = [r["h"] for r in runs]
@@ -139,6 +223,41 @@ def taylor_green_time(dts=(0.2, 0.1, 0.05), *, n: int = 32, box: bool = False,
     Periodic square (uniform): error against the semi-discrete exact solution.
     Box (stretched): Richardson differences ``|u_dt - u_{dt/2}|``, which need
     the steps to halve (one more run at ``dts[-1]/2`` is made).
+
+    Parameters
+    ----------
+    dts : sequence of float
+        Fixed time steps, large to small (time units of the case).
+    n : int
+        Cells per direction.
+    box : bool
+        The free-slip box on a stretched grid instead of the periodic square.
+    **overrides
+        Case options passed to :func:`~nhswim.cfd.taylor_green_errors`
+        (``cfl_max`` defaults to 50: the large steps are wanted).
+
+    Returns
+    -------
+    dict
+        ``case``, ``n``, ``dt``, ``errors`` (max error of ``u``), ``order``
+        (observed orders between successive steps) and ``reference`` (what
+        the errors are measured against).
+
+    See Also
+    --------
+    nhswim.cfd.taylor_green_errors : One run.
+    nhswim.cfd.taylor_green_space : Convergence in space.
+
+    Examples
+    --------
+    Crank-Nicolson with Adams-Bashforth 2 is second order in time: halving
+    the step from 0.2 to 0.1 divides the error by 4 (16 x 16 cells, to
+    ``t = 0.4``):
+
+    >>> from nhswim.cfd import taylor_green_time
+    >>> r = taylor_green_time((0.2, 0.1), n=16, t_end=0.4)
+    >>> r["reference"], round(r["order"][0], 2)
+    ('semi-discrete exact', 2.0)
     """
     over = {"cfl_max": 50.0, **overrides}
     if not box:
@@ -163,6 +282,23 @@ def ghia_profiles() -> tuple[pd.DataFrame, pd.DataFrame]:
         Columns ``y``, ``Re100``, ``Re1000``: u along x = 0.5 (Table I).
     v_horizontal : DataFrame
         Columns ``x``, ``Re100``, ``Re1000``: v along y = 0.5 (Table II).
+
+    See Also
+    --------
+    nhswim.cfd.cavity_errors : Compares a cavity run with these tables.
+
+    Examples
+    --------
+    17 points per line, walls included; at ``Re = 100`` the smallest ``u`` on
+    the vertical centreline, Ghia's -0.21090, is at ``y = 0.4531``:
+
+    >>> from nhswim.cfd import ghia_profiles
+    >>> u, v = ghia_profiles()
+    >>> len(u), list(u.columns), len(v), list(v.columns)
+    (17, ['y', 'Re100', 'Re1000'], 17, ['x', 'Re100', 'Re1000'])
+    >>> i = u["Re100"].idxmin()
+    >>> float(u.loc[i, "Re100"]), float(u.loc[i, "y"])
+    (-0.2109, 0.4531)
     """
     data = resources.files("nhswim") / "data"
     with (data / "ghia1982_u_vertical_centreline.csv").open() as f:
@@ -195,6 +331,31 @@ def cavity_errors(re: float = 100.0, n: int = 64, *, t_end: float | None = None,
         (u along x = 0.5 at Ghia's 15 interior points), ``v_max_error`` /
         ``v_rms_error``, ``u_min`` and ``y_at_u_min`` of the computed profile,
         ``max_divergence``; with ``return_profiles`` also the profiles.
+
+    Raises
+    ------
+    ValueError
+        If ``re`` is not 100 or 1000 (no tabulated data), or a case option is
+        out of range.
+
+    See Also
+    --------
+    nhswim.cfd.ghia_profiles : The reference data.
+    nhswim.cfd.case_config : The options of the ``cavity`` case.
+    nhswim.cfd.taylor_green_errors : The other verification case.
+
+    Examples
+    --------
+    A quick look at ``Re = 100`` on 16 x 16 cells, up to ``t = 6`` (not yet
+    fully steady): the centreline ``u`` is already within 0.02 of Ghia's
+    table, and its minimum near Ghia's -0.2109:
+
+    >>> from nhswim.cfd import cavity_errors
+    >>> r = cavity_errors(100.0, 16, t_end=6.0, cfl=0.9)
+    >>> r["u_max_error"] < 0.02, r["v_max_error"] < 0.02, f"{r['u_min']:.2f}"
+    (True, True, '-0.20')
+    >>> r["max_divergence"] < 1e-12
+    True
     """
     col = f"Re{int(round(re))}"
     gu, gv = ghia_profiles()
