@@ -48,12 +48,51 @@ def cylinder_grid(resolution: str | int = "default", *, ratio: float = 1.06,
     Parameters
     ----------
     resolution : str or int
-        A name of :data:`CYLINDER_RESOLUTIONS` or cells per diameter (8 to 200).
+        A name of ``CYLINDER_RESOLUTIONS`` (``"coarse"``, ``"default"``,
+        ``"fine"``, ``"finer"``: 16, 24, 32 and 48 cells per diameter) or
+        cells per diameter (8 to 200).
     ratio : float
         Target growth ratio of the cells outside the fine box, in ``(1, 1.15]``.
     domain : tuple of float, optional
-        ``(x0, x1, y0, y1)`` instead of :data:`CYLINDER_DOMAIN` (blockage
-        studies); it must contain the fine box :data:`CYLINDER_FINE`.
+        ``(x0, x1, y0, y1)`` instead of ``CYLINDER_DOMAIN``, ``(-10, 30, -15,
+        15)`` (blockage studies); it must contain the fine box
+        ``CYLINDER_FINE``, ``(-1, 4, -1.5, 1.5)``.
+
+    Returns
+    -------
+    Grid
+        The stretched grid, lengths in diameters, the cylinder's centre at
+        the origin.
+
+    Raises
+    ------
+    ValueError
+        If ``resolution`` is neither a known name nor an integer in ``[8,
+        200]``, ``ratio`` is outside ``(1, 1.15]`` or ``domain`` does not
+        contain the fine box.
+
+    See Also
+    --------
+    nhswim.cfd.cylinder_setup : Solver, cylinder and initial state on this grid.
+    nhswim.cfd.stretched_axis : The two axes.
+    nhswim.cfd.slot_car_grid : The grids of the slot-car domain.
+
+    Examples
+    --------
+    With 8 cells per diameter the fine box ``[-1, 4] D`` holds ``5 x 8 = 40``
+    equal cells of ``D/8`` in x; the growth to the far field stays below the
+    target ratio 1.06:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import cylinder_grid
+    >>> g = cylinder_grid(8)
+    >>> g.shape, g.min_spacing, (g.x.lo, g.x.hi, g.y.lo, g.y.hi)
+    ((112, 92), 0.125, (-10.0, 30.0, -15.0, 15.0))
+    >>> fine = (g.x.centres > -1.0) & (g.x.centres < 4.0)
+    >>> int(fine.sum()), bool(np.allclose(g.x.widths[fine], 0.125))
+    (40, True)
+    >>> max(g.x.max_ratio, g.y.max_ratio) < 1.06
+    True
     """
     if isinstance(resolution, str):
         if resolution not in CYLINDER_RESOLUTIONS:
@@ -93,21 +132,50 @@ def cylinder_setup(re: float, resolution: str | int = "default", *, motion=None,
     inflow : float
         Inflow speed (``U = 1``; 0 for a cylinder moving through fluid at rest).
     coupling, width :
-        Passed to :class:`~nhswim.cfd.coupling.ImmersedFlow`.
+        Passed to :class:`~nhswim.cfd.ImmersedFlow`.
     cfl : float
         Courant number target.
     domain : tuple of float, optional
         See :func:`cylinder_grid`.
     **solver_options
-        Further :class:`~nhswim.cfd.solver.Solver` options.
+        Further :class:`~nhswim.cfd.Solver` options.
 
     Returns
     -------
     solver, flow, state
-        The :class:`~nhswim.cfd.solver.Solver`, the
-        :class:`~nhswim.cfd.coupling.ImmersedFlow` with one body named
+        The :class:`~nhswim.cfd.Solver`, the
+        :class:`~nhswim.cfd.ImmersedFlow` with one body named
         ``"cylinder"`` (radius 0.5), and the initial
-        :class:`~nhswim.cfd.solver.FlowState` (uniform stream ``inflow``).
+        :class:`~nhswim.cfd.FlowState` (uniform stream ``inflow``).
+
+    Raises
+    ------
+    ValueError
+        If ``re`` is outside ``(0, 1e4]`` or the grid options are invalid
+        (see :func:`cylinder_grid`).
+
+    See Also
+    --------
+    nhswim.cfd.cylinder_grid : The grid.
+    nhswim.cfd.ImmersedFlow : Steps the flow with the body.
+    nhswim.cfd.Circle : The cylinder's shape.
+    nhswim.cfd.verify_ib.cylinder_flow : Runs the cylinder and its wake.
+
+    Examples
+    --------
+    At ``Re = 100`` the viscosity is ``1/Re`` in units of ``U D``; the flow
+    starts as the uniform stream, and the body is a circle of radius
+    ``D/2``:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import cylinder_setup
+    >>> solver, flow, state = cylinder_setup(100.0, 8)
+    >>> solver.nu, solver.grid.shape, [body.name for body in flow.bodies]
+    (0.01, (112, 92), ['cylinder'])
+    >>> flow.bodies[0].shape.radius
+    0.5
+    >>> float(state.u.min()), float(state.u.max()), float(np.abs(state.v).max())
+    (1.0, 1.0, 0.0)
     """
     from nhswim.cfd.coupling import ImmersedFlow
     from nhswim.cfd.solver import Solver
