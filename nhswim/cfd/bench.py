@@ -71,8 +71,20 @@ def bench_step(nx: int, ny: int, *, stretched: bool = False, steps: int = 10,
 
     Parameters
     ----------
+    nx, ny : int
+        Cells in x (at least 64 for the stretching to fit) and in y.
+    stretched : bool
+        Stretch the y axis too (dense eigenvectors along it instead of a DCT).
+    steps : int
+        Steps per timed round.
+    rounds : int
+        Timed rounds; the fastest counts.
+    baseline : bool
+        Also time the :class:`~nhswim.cfd.SpsolveSolver` baseline.
+    baseline_steps : int
+        Steps of the baseline (one round).
     backend : str, optional
-        ``"numpy"`` or ``"numba"`` (:mod:`nhswim.cfd.backend`); default the
+        ``"numpy"`` or ``"numba"`` (``nhswim.cfd.backend``); default the
         current setting.  The setting is restored afterwards.
 
     Returns
@@ -90,6 +102,25 @@ def bench_step(nx: int, ny: int, *, stretched: bool = False, steps: int = 10,
         stepping), ``setup_s`` (wall, includes compilation or loading the
         compiled kernels on the first numba call); with ``baseline`` the same
         for the spsolve baseline and ``speedup``.
+
+    See Also
+    --------
+    nhswim.cfd.bench_ib : The cost of an immersed boundary on the same flow.
+    nhswim.cfd.Solver : What is timed.
+    nhswim.cfd.set_backend : The backend the timings are for.
+
+    Examples
+    --------
+    A tiny channel of 64 x 16 cells (the times themselves depend on the
+    machine; the step is divergence-free to round-off, and the uniform y
+    axis gives the pressure solve a DCT along y):
+
+    >>> from nhswim.cfd import bench_step
+    >>> r = bench_step(64, 16, steps=1, rounds=1)
+    >>> r["cells"], r["pressure_solver"], r["max_divergence"] < 1e-12
+    (1024, 'dct2', True)
+    >>> bool(r["total"] > 0), round(float(r["ns_per_cell_step"] * r["cells"] / r["total"]), 3)
+    (True, 1000000000.0)
     """
     from nhswim.cfd import backend as be
 
@@ -162,7 +193,7 @@ def _clocks() -> tuple[float, float]:
 
 def bench_ib(nx: int, ny: int, *, stretched: bool = True, steps: int = 5,
              rounds: int = 3, backend: str | None = None) -> dict:
-    """Cost of the immersed boundary with one moving foil (:data:`BENCH_FOIL`).
+    """Cost of the immersed boundary with one moving foil (``BENCH_FOIL``).
 
     The flow of :func:`bench_step` is stepped with and without the foil in
     the same process, in alternating rounds of ``steps`` steps at one fixed
@@ -174,8 +205,20 @@ def bench_ib(nx: int, ny: int, *, stretched: bool = True, steps: int = 5,
     of the fastest of ``rounds`` rounds on its clock (other load only ever
     slows a round down).
 
-    ``backend`` (``"numpy"``, ``"numba"`` or None for the current setting)
-    selects the solver's backend for both flows.
+    Parameters
+    ----------
+    nx, ny : int
+        Cells in x and y (at least 64 each with ``stretched``, so that the
+        foil's smoothing band fits its margin).
+    stretched : bool
+        Stretch the y axis too.
+    steps : int
+        Steps per timed round.
+    rounds : int
+        Timed rounds; the fastest counts, on each clock.
+    backend : str, optional
+        ``"numpy"``, ``"numba"`` or None for the current setting: the
+        solver's backend for both flows.
 
     Returns
     -------
@@ -184,7 +227,7 @@ def bench_ib(nx: int, ny: int, *, stretched: bool = True, steps: int = 5,
         (u and v faces of the last step), and for each clock, ``"wall"`` and
         ``"cpu"``, a dict of per-step times in seconds:
         ``step_without_body``, ``step_with_body``, ``fractions``
-        (:meth:`ImmersedBoundary.update`: the band search, signed distances
+        (``ImmersedBoundary.update``: the band search, signed distances
         and fractions), ``forcing`` (the rest of the body-force hook),
         ``loads`` (the force and moment of the body), ``ib`` (their sum),
         ``rest`` (the step with the body less ``ib``), ``hook_arguments``
@@ -193,6 +236,26 @@ def bench_ib(nx: int, ny: int, *, stretched: bool = True, steps: int = 5,
         forcing to the right-hand side, plus timing noise); and the shares
         ``ib_fraction = ib / step_with_body`` and ``overhead_fraction =
         (step_with_body - step_without_body) / step_with_body``.
+
+    See Also
+    --------
+    nhswim.cfd.bench_step : The step without a body.
+    nhswim.cfd.ImmersedBoundary : What is timed.
+    nhswim.cfd.ImmersedCase : Steps the flow with the foil.
+
+    Examples
+    --------
+    On 64 x 64 cells (the times depend on the machine): the parts of the
+    immersed boundary add up to its total on either clock, and the foil
+    forces a few dozen faces:
+
+    >>> from nhswim.cfd import bench_ib
+    >>> r = bench_ib(64, 64, steps=1, rounds=1)
+    >>> r["cells"], r["forced_faces"] > 10
+    (4096, True)
+    >>> [abs(float(r[c]["fractions"] + r[c]["forcing"] + r[c]["loads"] - r[c]["ib"])) < 1e-12
+    ...  for c in ("wall", "cpu")]
+    [True, True]
     """
     from nhswim.cfd import backend as be
     from nhswim.cfd.body_config import ImmersedCase
