@@ -122,6 +122,12 @@ def write_snapshot(path: str | os.PathLike, solver, s, *, requested_time: float 
     Path
         ``path``.
 
+    See Also
+    --------
+    nhswim.cfd.run_case : Writes snapshots at the ``snapshot_interval``.
+    nhswim.cfd.FlowState : The state written.
+    nhswim.cfd.read_series : The run's time series, the other output.
+
     Notes
     -----
     Dimensions ``time`` (1), ``y``, ``x``, ``nv`` (2).  Coordinates ``time``
@@ -131,7 +137,7 @@ def write_snapshot(path: str | os.PathLike, solver, s, *, requested_time: float 
     ``(time, y, x)``: ``u``, ``v`` (velocity averaged to cell centres),
     ``p`` (kinematic pressure at ``t - dt/2``), ``vorticity`` (``dv/dx -
     du/dy`` averaged from the cell corners) and, when ``solver`` is an
-    :class:`~nhswim.cfd.body_config.ImmersedCase`, ``solid_fraction`` (all
+    :class:`~nhswim.cfd.ImmersedCase`, ``solid_fraction`` (all
     bodies at ``t``, the mean of the four face fractions of each cell, 0
     fluid to 1 solid).  Global attributes ``Conventions = "CF-1.8"``,
     ``title``, ``source`` (package version), ``history`` (UTC creation
@@ -140,6 +146,42 @@ def write_snapshot(path: str | os.PathLike, solver, s, *, requested_time: float 
     and ``time_offset`` when ``requested_time`` is given.  Units are nominal
     SI strings for the nondimensional quantities (``L`` as ``m``, ``T`` as
     ``s``; see the module ``nhswim.cfd._snapshots``).
+
+    Examples
+    --------
+    The initial Taylor-Green vortex on 16 x 16 cells of ``[0, 2 pi]^2``
+    (``h = pi/8``).  Centred differences at the cell corners give the
+    vorticity ``2 sin x sin y sin(h/2)/(h/2)`` there, and the mean of the four
+    corners of a cell multiplies that by ``cos^2(h/2)``; the largest value in
+    the file, at the cell centres ``x = y = 7 pi/16``, is therefore ``2
+    sin^2(7 pi/16) (sin(pi/16)/(pi/16)) cos^2(pi/16) = 1.838788``:
+
+    >>> import math, os, tempfile
+    >>> import numpy as np
+    >>> from scipy.io import netcdf_file
+    >>> from nhswim.cfd import BoundaryConditions, Grid, Solver, uniform_axis, write_snapshot
+    >>> ax = uniform_axis(16, 0.0, 2 * np.pi, periodic=True)
+    >>> bc = BoundaryConditions("periodic", "periodic", "periodic", "periodic")
+    >>> solver = Solver(Grid(ax, ax), bc, nu=0.1, dt=0.05)
+    >>> s = solver.state_from_functions(lambda x, y: np.sin(x) * np.cos(y),
+    ...                                 lambda x, y: -np.cos(x) * np.sin(y))
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = write_snapshot(os.path.join(folder, "snap.nc"), solver, s,
+    ...                           case="taylor-green")
+    ...     with netcdf_file(path, mmap=False) as nc:
+    ...         dims, names = dict(nc.dimensions), sorted(nc.variables)
+    ...         units = nc.variables["u"].units.decode()
+    ...         w = nc.variables["vorticity"].data[0]
+    >>> dims
+    {'time': 1, 'y': 16, 'x': 16, 'nv': 2}
+    >>> names
+    ['p', 'time', 'u', 'v', 'vorticity', 'x', 'x_bounds', 'y', 'y_bounds']
+    >>> units, w.shape, round(float(w.max()), 6)
+    ('m s-1', (16, 16), 1.838788)
+    >>> h = math.pi / 8
+    >>> round(2 * math.sin(7 * math.pi / 16) ** 2 * math.sin(h / 2) / (h / 2)
+    ...       * math.cos(h / 2) ** 2, 6)
+    1.838788
     """
     path = Path(path)
     g = solver.grid
