@@ -544,8 +544,8 @@ class Resolution:
     See Also
     --------
     nhswim.cfd.slot_car_grid : The grid of a named resolution.
-    nhswim.cfd.stretched_axis : The axes of :meth:`build`.
-    nhswim.cfd.Grid : What :meth:`build` returns.
+    nhswim.cfd.stretched_axis : The axes of ``build``.
+    nhswim.cfd.Grid : What ``build`` returns.
 
     Examples
     --------

@@ -154,7 +154,7 @@ class SeparableSolver:
     -----
     Set-up cost: one dense symmetric eigen-decomposition of size ``n_k`` (or
     none with a fast transform) and one Thomas factorisation of ``n_t x n_k``
-    entries; memory 16 bytes per unknown.  :meth:`set_shift` refactorises only
+    entries; memory 16 bytes per unknown.  ``set_shift`` refactorises only
     the tridiagonal part (used when the time step changes).
 
     See Also

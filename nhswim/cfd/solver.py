@@ -140,7 +140,7 @@ class Solver:
         Kinematic viscosity (``L^2/T``), ``> 0``.
     inflow : float or callable, optional
         Inflow speed ``U(t)`` (``L/T``), a constant or a function of time; it
-        can also be changed between steps with :meth:`set_inflow` (the
+        can also be changed between steps with ``set_inflow`` (the
         self-propelled coupling sets it each step).
     body_force : callable, optional
         Hook ``f(t_new, dt, u_hat, v_hat) -> (fu, fv)``: ``u_hat, v_hat`` is
@@ -159,17 +159,17 @@ class Solver:
         Courant number above which a step raises :class:`CFDBlowUp`.
     pressure_solver : str
         ``"auto"``, ``"eig"``, ``"splu"`` or ``"spsolve"`` (see
-        :func:`nhswim.cfd.poisson.make_solver`); the Helmholtz solves use the
+        :func:`nhswim.cfd.make_solver`); the Helmholtz solves use the
         same machinery.
 
     Attributes
     ----------
     backend : str
         ``"numpy"`` (the reference) or ``"numba"`` (fused compiled kernels,
-        :mod:`nhswim.cfd.fast`), from :func:`nhswim.cfd.backend.get_backend`
+        ``nhswim.cfd.fast``), from :func:`nhswim.cfd.get_backend`
         when the solver is built; may be reassigned between steps.
     timers
-        Wall time per stage accumulated by :meth:`step` (``explicit``,
+        Wall time per stage accumulated by ``step`` (``explicit``,
         ``body``, ``helmholtz``, ``poisson``, ``rest``, s) and the same on the
         process CPU clock in ``timers.cpu``; ``timers.reset()`` zeroes them.
 
@@ -186,7 +186,7 @@ class Solver:
     nhswim.cfd.BoundaryConditions : The sides.
     nhswim.cfd.set_backend : NumPy or compiled kernels for new solvers.
     nhswim.cfd.build_case : Builds a solver and its state from a case.
-    nhswim.cfd.CFDBlowUp : Raised by :meth:`step` when the flow blows up.
+    nhswim.cfd.CFDBlowUp : Raised by ``step`` when the flow blows up.
 
     Examples
     --------
