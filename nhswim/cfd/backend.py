@@ -190,17 +190,17 @@ def set_backend(name: str | None) -> str:
     >>> _ = set_backend(None)  # back to the environment's choice
 
     One step of the 16 x 16 periodic Taylor-Green vortex (``nu = 0.1``,
-    ``dt = 0.05``) on each backend that is installed: the amplitude of ``u``
+    ``dt = 0.05``) on the NumPy backend and on the environment's choice (both
+    when that is ``"numba"``): the amplitude of ``u``
     falls by ``exp(-nu k_h^2 dt)`` with the discrete wavenumber ``k_h^2 = 2
     (4/h^2) sin^2(h/2) = 1.9744`` (``h = 2 pi/16``), on both:
 
     >>> import numpy as np
     >>> from nhswim.cfd import BoundaryConditions, Grid, Solver, uniform_axis
-    >>> from nhswim.cfd.backend import numba_available
     >>> ax = uniform_axis(16, 0.0, 2 * np.pi, periodic=True)
     >>> bc = BoundaryConditions("periodic", "periodic", "periodic", "periodic")
     >>> decay = []
-    >>> for name in ["numpy"] + (["numba"] if numba_available() else []):
+    >>> for name in sorted({"numpy", get_backend()}):
     ...     _ = set_backend(name)
     ...     solver = Solver(Grid(ax, ax), bc, nu=0.1, dt=0.05)
     ...     s = solver.state_from_functions(lambda x, y: np.sin(x) * np.cos(y),

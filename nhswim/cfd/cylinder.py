@@ -131,8 +131,12 @@ def cylinder_setup(re: float, resolution: str | int = "default", *, motion=None,
         Motion of the cylinder (default fixed at the origin).
     inflow : float
         Inflow speed (``U = 1``; 0 for a cylinder moving through fluid at rest).
-    coupling, width :
-        Passed to :class:`~nhswim.cfd.ImmersedFlow`.
+    coupling : ExplicitCoupling, SubIterations, str or dict, optional
+        Coupling of a free cylinder to the flow, passed to
+        :class:`~nhswim.cfd.ImmersedFlow` (default explicit).
+    width : float
+        Smoothing half-width of the solid fractions, in cells, passed to
+        :class:`~nhswim.cfd.ImmersedFlow`.
     cfl : float
         Courant number target.
     domain : tuple of float, optional

@@ -31,6 +31,17 @@ class CFDError(RuntimeError):
 class CFDBlowUp(CFDError):
     """The flow solution became non-finite or exceeded the CFL limit.
 
+    Parameters
+    ----------
+    step : int
+        Index of the step that failed.
+    time : float
+        Simulation time reached by that step (time units of the case).
+    location : tuple of float
+        ``(x, y)`` of the worst cell (length units of the case).
+    reason : str
+        What was detected.
+
     Attributes
     ----------
     step : int

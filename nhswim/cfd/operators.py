@@ -183,6 +183,7 @@ def centre_operator(axis: Axis, lo: str, hi: str) -> Op1D:
     Parameters
     ----------
     axis : Axis
+        The axis whose cell centres are the nodes.
     lo, hi : str
         End conditions: ``"neumann"`` (zero flux through the boundary face),
         ``"dirichlet_ghost"`` (value prescribed on the boundary face through a

@@ -150,19 +150,19 @@ class SeparableSolver:
     force_eig : bool
         Use dense eigenvectors even where a fast transform applies.
 
-    Notes
-    -----
-    Set-up cost: one dense symmetric eigen-decomposition of size ``n_k`` (or
-    none with a fast transform) and one Thomas factorisation of ``n_t x n_k``
-    entries; memory 16 bytes per unknown.  ``set_shift`` refactorises only
-    the tridiagonal part (used when the time step changes).
-
     See Also
     --------
     nhswim.cfd.make_solver : Chooses this solver unless told otherwise.
     nhswim.cfd.SparseLUSolver : The same problem by sparse LU.
     nhswim.cfd.PressureSolver : The interface.
     nhswim.cfd.Op1D : The 1-D operators along x and y.
+
+    Notes
+    -----
+    Set-up cost: one dense symmetric eigen-decomposition of size ``n_k`` (or
+    none with a fast transform) and one Thomas factorisation of ``n_t x n_k``
+    entries; memory 16 bytes per unknown.  ``set_shift`` refactorises only
+    the tridiagonal part (used when the time step changes).
 
     Examples
     --------

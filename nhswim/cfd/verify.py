@@ -87,6 +87,9 @@ def taylor_green_errors(n: int, *, box: bool = False, semi_discrete: bool = Fals
     semi_discrete : bool
         Compare with the semi-discrete exact solution (uniform grids only):
         isolates the time-integration error.
+    return_state : bool
+        Also return the final ``state`` (a :class:`~nhswim.cfd.FlowState`)
+        and the ``solver`` in the dict.
     **overrides
         Case options (``nu``, ``t_end``, ``dt``, ``cfl``, ``stretch``, ...).
 
@@ -323,6 +326,13 @@ def cavity_errors(re: float = 100.0, n: int = 64, *, t_end: float | None = None,
         Final time (lid-speed units); defaults to 30 (Re 100) or 80 (Re 1000).
     steady_tol : float
         Stop earlier when ``max |du/dt| < steady_tol`` (checked every 200 steps).
+    return_profiles : bool
+        Also return the computed centreline profiles, ``profile_u`` as
+        ``(y, u)`` along x = 0.5 and ``profile_v`` as ``(x, v)`` along
+        y = 0.5 (walls included).
+    **overrides
+        Further options of the ``cavity`` case (``stretch``, ``cfl``,
+        ``dt``, ...; see :func:`~nhswim.cfd.case_config`).
 
     Returns
     -------
