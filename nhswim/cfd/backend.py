@@ -261,7 +261,7 @@ def set_threads(n: int | None) -> int:
     Parameters
     ----------
     n : int or None
-        Threads of the compiled kernels, of the :mod:`scipy.fft` transforms
+        Threads of the compiled kernels, of the ``scipy.fft`` transforms
         and of the BLAS of the ``"numba"`` backend, in ``[1, 1024]``; None
         reads ``NHSWIM_CFD_THREADS`` again.
 

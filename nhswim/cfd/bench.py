@@ -84,7 +84,7 @@ def bench_step(nx: int, ny: int, *, stretched: bool = False, steps: int = 10,
     baseline_steps : int
         Steps of the baseline (one round).
     backend : str, optional
-        ``"numpy"`` or ``"numba"`` (``nhswim.cfd.backend``); default the
+        ``"numpy"`` or ``"numba"`` (:mod:`nhswim.cfd.backend`); default the
         current setting.  The setting is restored afterwards.
 
     Returns
