@@ -167,14 +167,9 @@ def _cli(argv, capsys):
 
 
 def _main(argv, capsys):
-    """Through nhswim.cli.main when the top-level CLI imports, else the local parser."""
-    try:
-        from nhswim.cli import main
+    """Through the package's own entry point, ``nhswim.cli.main``."""
+    from nhswim.cli import main
 
-        main  # noqa: B018
-        import nhswim._cli_model  # noqa: F401
-    except ImportError:
-        return _cli(argv, capsys)
     try:
         code = main(argv)
     except SystemExit as e:
