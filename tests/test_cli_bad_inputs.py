@@ -83,7 +83,7 @@ def _prefixes(folder: Path) -> dict[tuple[str, ...], list[str]]:
         ("cfd", "run"): ["cavity", str(folder / "new-run")],
         ("cfd", "resume"): [str(folder)],
         ("cfd", "status"): [str(folder)],
-        ("cfd", "bench"): ["--nx", "32", "--ny", "32"],
+        ("cfd", "bench"): ["--nx", "64", "--ny", "32"],
     }
 
 

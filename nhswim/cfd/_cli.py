@@ -227,6 +227,10 @@ MAX_BENCH_CELLS = 20_000_000
 MAX_PERIODS = 2000
 MAX_SNAPSHOTS = 10_000
 #: The benchmark grid's stretched x axis cannot be built beyond 2007 cells.
+# the benchmark grid's bounds, as nhswim.cfd.bench states them (that module is
+# not imported here, to keep the parser light; a test checks they agree)
+MIN_BENCH_NX = 51
+MIN_BENCH_NY_STRETCHED = 36
 MAX_BENCH_NX = 2000
 
 #: Times (in the case's units) and time steps: anything beyond is a typo, not a run.
@@ -386,11 +390,12 @@ def register(subparsers) -> None:
     p = sub.add_parser("bench", help="time the step on a benchmark grid",
                        description="Time the solver step on a benchmark grid (and, with --ib, "
                        "the immersed boundary with one moving foil).")
-    p.add_argument("--nx", type=Number(int, 16, MAX_BENCH_NX), required=True,
-                   help="cells along x (always stretched), in [16, 2000]")
+    p.add_argument("--nx", type=Number(int, MIN_BENCH_NX, MAX_BENCH_NX), required=True,
+                   help=f"cells along x (always stretched), in [{MIN_BENCH_NX}, {MAX_BENCH_NX}]")
     p.add_argument("--ny", type=Number(int, 16, 100_000), required=True,
-                   help="cells along y, in [16, 100000]; --nx x --ny at most 2e7 without "
-                   "--allow-large")
+                   help=f"cells along y, in [16, 100000] (with --stretched in "
+                   f"[{MIN_BENCH_NY_STRETCHED}, {MAX_BENCH_NX}]); --nx x --ny at most 2e7 "
+                   "without --allow-large")
     p.add_argument("--stretched", action="store_true", help="stretch both directions")
     p.add_argument("--steps", type=Number(int, 1, cap=1000, cost="three timed rounds"),
                    default=10, help="steps per timed round")

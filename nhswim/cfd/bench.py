@@ -37,10 +37,29 @@ BENCH_FOIL = {
 MIN_BYTES_PER_CELL_STEP = 5 * 2 * 8
 
 
+#: the benchmark grid's bounds (see :func:`bench_grid`)
+MIN_BENCH_NX = 51
+MIN_BENCH_NY_STRETCHED = 36
+MAX_BENCH_N = 2000
+
+
 def bench_grid(nx: int, ny: int, stretched: bool) -> Grid:
-    """Benchmark grid of ``nx x ny`` cells on ``[-4, 12] x [-4, 4]`` (body lengths)."""
-    if nx < 16 or ny < 16:
-        raise ValueError(f"nx, ny = {nx}, {ny} are not in the allowed range [16, inf)")
+    """Benchmark grid of ``nx x ny`` cells on ``[-4, 12] x [-4, 4]`` (body lengths).
+
+    x is always stretched around the body (fine cells of ``1 / round(nx / 3)``
+    on ``[0, 1]``), which needs ``nx`` in ``[51, 2000]``; y is uniform
+    (``ny`` in ``[16, inf)``) or, with ``stretched``, stretched the same way
+    around ``[-0.5, 0.5]`` (``ny`` in ``[36, 2000]``). Outside those ranges the
+    geometric growth the fine cells call for is out of the grid's bounds.
+    """
+    if not MIN_BENCH_NX <= nx <= MAX_BENCH_N:
+        raise ValueError(f"nx = {nx} is not in the allowed range [{MIN_BENCH_NX}, {MAX_BENCH_N}] "
+                         "(x is always stretched)")
+    lo, hi = (MIN_BENCH_NY_STRETCHED, MAX_BENCH_N) if stretched else (16, None)
+    if ny < lo or (hi is not None and ny > hi):
+        rng = f"[{lo}, {hi}]" if hi is not None else f"[{lo}, inf)"
+        kind = "stretched" if stretched else "uniform"
+        raise ValueError(f"ny = {ny} is not in the allowed range {rng} ({kind} y)")
     gx = stretched_axis(nx, -4.0, 12.0, 0.0, 1.0, 1.0 / round(nx / 3))
     if stretched:
         gy = stretched_axis(ny, -4.0, 4.0, -0.5, 0.5, 1.0 / round(ny / 3))

@@ -241,3 +241,25 @@ def test_run_folder_that_cannot_be_written_is_refused_before_computing(tmp_path)
     with pytest.raises(ValueError, match="cannot be created"):
         run_case("taylor-green", a_file / "sub", n=8, progress=False)
     assert a_file.read_text() == "not a folder"
+
+
+def test_cli_bench_bounds_are_the_grid_bounds(capsys):
+    """The parser's --nx/--ny ranges are exactly where bench_grid builds a grid."""
+    from nhswim.cfd import _cli, bench
+
+    assert (_cli.MIN_BENCH_NX, _cli.MIN_BENCH_NY_STRETCHED, _cli.MAX_BENCH_NX) == (
+        bench.MIN_BENCH_NX, bench.MIN_BENCH_NY_STRETCHED, bench.MAX_BENCH_N)
+    # the edges build; one cell beyond is refused with the field named
+    for nx, ny, stretched in ((51, 16, False), (2000, 16, False), (64, 36, True),
+                              (64, 2000, True)):
+        g = bench.bench_grid(nx, ny, stretched)
+        assert g.shape == (nx, ny)
+    for nx, ny, stretched, field in ((50, 16, False, "nx"), (2001, 16, False, "nx"),
+                                     (64, 35, True, "ny"), (64, 2001, True, "ny")):
+        with pytest.raises(ValueError, match=f"^{field} = "):
+            bench.bench_grid(nx, ny, stretched)
+    # through the CLI: one line, exit 2, the allowed range named
+    code, out = _main(["cfd", "bench", "--nx", "16", "--ny", "16"], capsys)
+    assert code == 2 and "[51, 2000]" in out.err and "Traceback" not in out.err
+    code, out = _main(["cfd", "bench", "--nx", "64", "--ny", "20", "--stretched"], capsys)
+    assert code == 2 and "ny = 20" in out.err and "[36, 2000]" in out.err
