@@ -89,13 +89,82 @@ CYLINDER_REFERENCES: dict[int, list[dict]] = {
 
 # ---- Taylor-Couette ---------------------------------------------------------------
 def taylor_couette_exact(r: np.ndarray, r1: float, r2: float, omega: float) -> np.ndarray:
-    """Exact azimuthal velocity ``A r + B / r`` between the cylinders (velocity units)."""
+    """Exact azimuthal velocity ``A r + B / r`` between the cylinders (velocity units).
+
+    Parameters
+    ----------
+    r : ndarray
+        Radii, ``r1 <= r <= r2`` (length units).
+    r1, r2 : float
+        Radius of the inner (turning) cylinder and of the outer (fixed) one.
+    omega : float
+        Angular velocity of the inner cylinder (1/time).
+
+    Returns
+    -------
+    ndarray
+        ``u_theta(r)`` with ``A = -omega r1^2 / (r2^2 - r1^2)`` and
+        ``B = omega r1^2 r2^2 / (r2^2 - r1^2)``: ``omega r1`` at ``r1``, 0 at ``r2``.
+
+    See Also
+    --------
+    nhswim.cfd.verify_ib.taylor_couette_torque : The moment of this flow on the inner cylinder.
+    nhswim.cfd.verify_ib.taylor_couette : The immersed-boundary run compared with it.
+
+    Examples
+    --------
+    ``r1 = 0.5``, ``r2 = 1``, ``omega = 1``: ``A = -0.25/0.75 = -1/3`` and
+    ``B = 0.25/0.75 = 1/3``, so at ``r = 0.75`` ``u_theta = -0.25 + 4/9``.
+
+    >>> import numpy as np
+    >>> u = taylor_couette_exact(np.array([0.5, 0.75, 1.0]), 0.5, 1.0, 1.0)
+    >>> np.round(u, 6).tolist()
+    [0.5, 0.194444, 0.0]
+    >>> round(-1 / 3 * 0.75 + 1 / 3 / 0.75, 6)
+    0.194444
+    """
     den = r2**2 - r1**2
     return -omega * r1**2 / den * r + omega * r1**2 * r2**2 / den / r
 
 
 def taylor_couette_torque(nu: float, omega: float, r1: float, r2: float) -> float:
-    """Exact fluid moment on the inner cylinder per unit density and depth (``L^4/T^2``)."""
+    """Exact fluid moment on the inner cylinder per unit density and depth (``L^4/T^2``).
+
+    ``M = -4 pi nu omega r1^2 r2^2 / (r2^2 - r1^2)``: the viscous shear
+    stress ``rho nu r d(u_theta/r)/dr = -2 rho nu B / r^2`` of
+    :func:`taylor_couette_exact` times the arm ``r1`` and the perimeter
+    ``2 pi r1``; it opposes the rotation.
+
+    Parameters
+    ----------
+    nu : float
+        Kinematic viscosity (``L^2/T``).
+    omega : float
+        Angular velocity of the inner cylinder (1/time).
+    r1, r2 : float
+        Radius of the inner cylinder and of the outer one, ``0 < r1 < r2``.
+
+    Returns
+    -------
+    float
+        The moment about the axis (``L^4/T^2``), of opposite sign to ``omega``.
+
+    See Also
+    --------
+    nhswim.cfd.verify_ib.taylor_couette_exact : The velocity profile it comes from.
+    nhswim.cfd.verify_ib.taylor_couette : The immersed-boundary run compared with it.
+
+    Examples
+    --------
+    The defaults of :func:`taylor_couette` (``nu = 0.05``, ``omega = 1``,
+    ``r1 = 0.5``, ``r2 = 1``): ``-4 pi 0.05 0.25 / 0.75 = -pi/15``.
+
+    >>> import math
+    >>> round(taylor_couette_torque(0.05, 1.0, 0.5, 1.0), 6)
+    -0.20944
+    >>> round(-math.pi / 15, 6)
+    -0.20944
+    """
     return -4.0 * math.pi * nu * omega * r1**2 * r2**2 / (r2**2 - r1**2)
 
 
@@ -144,6 +213,34 @@ def taylor_couette(n: int, *, r1: float = 0.5, r2: float = 1.0, ring: float = 1.
         ``torque_drift`` (relative change over the last 10 % of the steps),
         ``profile_max_error`` / ``profile_rms_error`` (``|u_theta - exact|`` over
         the cell centres with ``r1 < r < r2``, over ``omega r1``).
+
+    See Also
+    --------
+    nhswim.cfd.verify_ib.taylor_couette_convergence : This run on several grids.
+    nhswim.cfd.verify_ib.taylor_couette_exact : The exact velocity profile.
+    nhswim.cfd.verify_ib.taylor_couette_torque : The exact moment.
+    nhswim.cfd.ImmersedFlow : The flow with the two immersed bodies.
+
+    Examples
+    --------
+    A coarse run, ``n = 24`` (``h = 0.125``: four cells across the gap),
+    with ``nu = 0.5`` so that two viscous times ``(r2 - r1)^2 / nu`` pass by
+    ``t_end = 1``.  The exact moment is ``-4 pi nu omega r1^2 r2^2 /
+    (r2^2 - r1^2) = -2 pi / 3``; the flow has settled (the moment changes by
+    less than 1e-3 of it over the last 10 % of the steps) and on this grid
+    the moment is about a third too small in magnitude.  The convergence
+    study on finer grids is on the verification page.
+
+    >>> import math
+    >>> r = taylor_couette(24, nu=0.5, t_end=1.0)
+    >>> r["h"], r["steps"]
+    (0.125, 16)
+    >>> round(r["torque_exact"], 6), round(-2 * math.pi / 3, 6)
+    (-2.094395, -2.094395)
+    >>> abs(r["torque_drift"]) < 1e-3
+    True
+    >>> round(r["torque_error"], 2)
+    -0.36
     """
     if not (isinstance(n, int) and 8 <= n <= 4096):
         raise ValueError(f"n = {n!r} is not an integer in [8, 4096]")
@@ -191,10 +288,40 @@ def taylor_couette(n: int, *, r1: float = 0.5, r2: float = 1.0, ring: float = 1.
 def taylor_couette_convergence(ns=(32, 64, 128), **options) -> dict:
     """:func:`taylor_couette` on several grids with the observed orders between them.
 
+    Parameters
+    ----------
+    ns : sequence of int
+        Cells per side of the grids, coarse to fine.
+    **options
+        Further arguments of :func:`taylor_couette`, the same for every grid.
+
     Returns
     -------
     dict
-        ``n``, ``runs``, ``order_torque``, ``order_profile_rms``, ``order_profile_max``.
+        ``n``, ``runs`` (the result of :func:`taylor_couette` on each grid),
+        ``order_torque``, ``order_profile_rms``, ``order_profile_max``
+        (observed orders ``log(e_k / e_{k+1}) / log(h_k / h_{k+1})`` between
+        successive grids, of the relative torque error and of the profile errors).
+
+    See Also
+    --------
+    nhswim.cfd.verify_ib.taylor_couette : One grid.
+    nhswim.cfd.taylor_green_space : The same kind of study without a body.
+
+    Examples
+    --------
+    Two coarse grids, ``nu = 1`` so that two viscous times ``(r2 - r1)^2 /
+    nu`` pass by ``t_end = 0.5`` (see :func:`taylor_couette`): the torque
+    error falls from 43 % to 35 %, an observed order of
+    ``log(0.435/0.355) / log(32/24) = 0.7``; the refinement study of the
+    verification page goes to 128 cells.
+
+    >>> import math
+    >>> c = taylor_couette_convergence((24, 32), nu=1.0, t_end=0.5)
+    >>> [round(abs(run["torque_error"]), 2) for run in c["runs"]]
+    [0.43, 0.35]
+    >>> round(c["order_torque"][0], 1), round(math.log(0.435 / 0.355) / math.log(32 / 24), 1)
+    (0.7, 0.7)
     """
     runs = [taylor_couette(int(n), **options) for n in ns]
     h = [r["h"] for r in runs]
@@ -254,15 +381,48 @@ def shedding_statistics(t, cd, cl, cycles: int) -> dict | None:
     preceded by a swing below ``-1e-3``).  Returns None when fewer than
     ``cycles`` periods exist.
 
+    Parameters
+    ----------
+    t : array_like
+        Sample times in ``D/U`` (increasing).
+    cd, cl : array_like
+        Drag and lift coefficients at ``t``.
+    cycles : int
+        Number of complete lift periods to average over, ``>= 1``.
+
     Returns
     -------
-    dict
+    dict or None
         ``strouhal`` (``D / (U T)`` with ``T`` the mean period),
         ``strouhal_spread`` (max - min over the periods), ``cd_mean`` (time
         mean over the window), ``cd_amplitude`` (half the peak-to-peak),
         ``cl_amplitude`` (mean over the periods of half the peak-to-peak),
         ``cl_amplitude_drift`` (last period's over the first's, minus 1),
         ``window`` (start, end), ``cycles``.
+
+    See Also
+    --------
+    nhswim.cfd.verify_ib.run_cylinder : The run whose histories it reduces.
+    nhswim.cfd.strouhal_numbers : The Strouhal numbers of the slot car's fin.
+
+    Examples
+    --------
+    A lift of amplitude 0.3 and period ``T = 5`` (``St = 1/T = 0.2``) with a
+    drag of mean 1.3 oscillating at twice that frequency, amplitude 0.02,
+    sampled every 0.01 over 20 time units: four upward crossings of the
+    lift (at ``t = 0.505 + 5 k``), so three whole periods.
+
+    >>> import numpy as np
+    >>> t = np.linspace(0.0, 20.0, 2001)
+    >>> cl = 0.3 * np.sin(2 * np.pi * 0.2 * (t - 0.505))
+    >>> cd = 1.3 + 0.02 * np.cos(2 * np.pi * 0.4 * t)
+    >>> st = shedding_statistics(t, cd, cl, 3)
+    >>> [round(st[k], 4) for k in ("strouhal", "cl_amplitude", "cd_mean", "cd_amplitude")]
+    [0.2, 0.3, 1.3, 0.02]
+    >>> np.round(st["window"], 4).tolist()
+    [0.505, 15.505]
+    >>> shedding_statistics(t, cd, cl, 4) is None
+    True
     """
     t, cd, cl = (np.asarray(a, float) for a in (t, cd, cl))
     x = _upward_crossings(t, cl, 1e-3)
@@ -296,6 +456,51 @@ def recirculation_length(solver: Solver, state, centre=(0.0, 0.0), radius: float
     downstream from the rear point ``centre[0] + radius``: the bubble ends
     where it changes sign from negative to positive (linear interpolation
     between faces).  Returns 0 when there is no reversed flow.
+
+    Parameters
+    ----------
+    solver : nhswim.cfd.Solver
+        The solver whose grid holds ``state``.
+    state : nhswim.cfd.FlowState
+        The (steady) flow.
+    centre : tuple of float
+        Centre of the cylinder (grid frame, length units).
+    radius : float
+        Radius of the cylinder (length units).
+
+    Returns
+    -------
+    float
+        Distance from the rear point ``centre[0] + radius`` to the end of the
+        reversed-flow region on the axis (length units); 0 without reversed flow.
+
+    Raises
+    ------
+    ValueError
+        When the reversed flow reaches the east end of the grid.
+
+    See Also
+    --------
+    nhswim.cfd.verify_ib.run_cylinder : Uses it on the steady wakes (``re < 47``).
+    nhswim.cfd.verify_ib.shift_study : Its value at several sub-cell positions.
+
+    Examples
+    --------
+    A synthetic field ``u = (x - 0.5)(x - 2)``, negative for
+    ``0.5 < x < 2``: behind a cylinder of radius 0.5 at the origin the bubble
+    is ``2 - 0.5 = 1.5`` long (the faces, every 0.25, include ``x = 2``).
+
+    >>> from nhswim.cfd import BoundaryConditions, Grid, Solver, uniform_axis
+    >>> solver = Solver(Grid(uniform_axis(20, -1.0, 4.0), uniform_axis(8, -1.0, 1.0)),
+    ...                 BoundaryConditions(), 0.1)
+    >>> state = solver.state_from_functions(lambda x, y: (x - 0.5) * (x - 2.0),
+    ...                                     lambda x, y: 0 * x, project=False)
+    >>> round(recirculation_length(solver, state), 6)
+    1.5
+    >>> state = solver.state_from_functions(lambda x, y: 1 + 0 * x, lambda x, y: 0 * x,
+    ...                                     project=False)
+    >>> recirculation_length(solver, state)
+    0.0
     """
     g = solver.grid
     yc = g.y.centres
@@ -387,6 +592,32 @@ def run_cylinder(re: float, resolution: str | int = "default", *, cycles: int = 
         ``cl_amplitude_drift``, ``converged``, ``steady_rate``, ``shift``,
         ``courant_max`` (largest cell Courant number seen at the checks),
         ``fourier`` (``nu dt / h^2``).
+
+    See Also
+    --------
+    nhswim.cfd.verify_ib.cylinder_flow : The same run with the study's defaults.
+    nhswim.cfd.verify_ib.shedding_statistics : The reduction of the shedding histories.
+    nhswim.cfd.verify_ib.recirculation_length : The bubble length of the steady wakes.
+    nhswim.cfd.cylinder_setup : The solver, flow and initial state it steps.
+
+    Examples
+    --------
+    A few steps at ``Re = 20`` with 8 cells per diameter, on a domain cut
+    down to ``[-2, 5] x [-2.5, 2.5]`` (side walls 5 diameters apart:
+    blockage 1/5) to keep it fast: the fixed step is ``courant h / U =
+    0.25 / 8``, so ``t_max = 0.1`` takes 4 steps, and the viscous Fourier
+    number is ``nu dt / h^2 = 0.03125 * 64 / 20 = 0.1``.  The flow is far
+    from steady (``converged`` False); the runs to the steady and the
+    shedding states, on the full domain, are the studies of the
+    verification page.
+
+    >>> r = run_cylinder(20.0, 8, t_max=0.1, history=True, domain=(-2.0, 5.0, -2.5, 2.5))
+    >>> r["dt"], r["steps"], round(r["t_end"], 6), len(r["history"]["cd"])
+    (0.03125, 4, 0.125, 4)
+    >>> round(r["fourier"], 6), round(r["blockage"], 6)
+    (0.1, 0.2)
+    >>> r["converged"], r["strouhal"]
+    (False, None)
     """
     re = float(re)
     per_d = _per_diameter(resolution)
@@ -509,6 +740,29 @@ def cylinder_flow(re: float, resolution: str | int = "default", *, cycles: int =
         the rear of the cylinder, steady flows only, else None),
         ``converged`` and the entries listed in :func:`run_cylinder`
         (``wall_time_s`` and ``cpu_time_s`` of the stepping loop).
+
+    See Also
+    --------
+    nhswim.cfd.verify_ib.run_cylinder : The run with all its options.
+    nhswim.cfd.verify_ib.shift_study : The drag at sub-cell positions of the cylinder.
+    nhswim.cfd.verify_ib.cv_comparison : The forcing load against control volumes.
+
+    Examples
+    --------
+    This function is :func:`run_cylinder` on the full domain ``[-10, 30] x
+    [-15, 15]``, whose set-up alone takes longer than an example may; the
+    runs (to ``t_max`` 300 steady, or 20 shedding periods) are the studies
+    of the verification page.  The same call with the domain cut down to
+    ``[-2, 5] x [-2.5, 2.5]``, for a few steps of the steady regime
+    (``Re = 20 < 47``: no spin pulse, no Strouhal number), the coarsest grid
+    allowed (8 cells per diameter): ``t_max = 0.1`` is 4 fixed steps of
+    ``0.25 / 8``.
+
+    >>> r = run_cylinder(20.0, 8, t_max=0.1, domain=(-2.0, 5.0, -2.5, 2.5))
+    >>> r["cells_per_diameter"], r["steps"], round(r["t_end"], 6)
+    (8, 4, 0.125)
+    >>> r["strouhal"], r["perturbation"], r["converged"]
+    (None, None, False)
     """
     return run_cylinder(re, resolution, cycles=cycles, t_max=t_max, progress=progress)
 
@@ -527,11 +781,36 @@ def shift_study(re: float = 40.0, resolution: str | int = "coarse", shifts=None,
         Run every shift to this fixed time instead of to a steady state (the
         drag at one time is compared across positions).
 
+    **options
+        Further arguments of :func:`run_cylinder`.
+
     Returns
     -------
     dict
         ``shifts``, ``cd``, ``recirculation_length``, ``cd_range`` (max - min),
         ``cd_mean``.
+
+    See Also
+    --------
+    nhswim.cfd.verify_ib.run_cylinder : One position.
+    nhswim.cfd.verify_ib.recirculation_length : The bubble length of each run.
+
+    Examples
+    --------
+    Two positions, on the cell grid and half a cell off it diagonally, at
+    8 cells per diameter on a domain cut down to ``[-2, 5] x [-2.5, 2.5]``,
+    both stopped at ``t_end = 0.1`` (rounded up to 4 whole steps of
+    ``0.25 / 8``): the drag shortly after the impulsive start differs by
+    4 % between them.  The study over ten shifts with steady wakes on the
+    full domain is on the verification page.
+
+    >>> import numpy as np
+    >>> r = shift_study(20.0, 8, [(0.0, 0.0), (0.5, 0.5)], t_end=0.1,
+    ...                 domain=(-2.0, 5.0, -2.5, 2.5))
+    >>> r["shifts"], r["t_end"]
+    ([[0.0, 0.0], [0.5, 0.5]], [0.125, 0.125])
+    >>> np.round(r["cd"], 1).tolist(), round(r["cd_range"], 1)
+    ([12.1, 12.5], 0.4)
     """
     if shifts is None:
         shifts = [(k / 10, k / 10) for k in range(10)]
@@ -566,6 +845,35 @@ def cv_comparison(re: float = 100.0, resolution: str | int = "default", *,
         (first box) and ``rms_cd``/``rms_cl``/``max_cd``/``max_cl``
         differences (``boxes_rms``), with ``cd_rms_signal`` and
         ``cl_rms_signal`` (the RMS of the coefficients' fluctuations) for scale.
+
+    See Also
+    --------
+    nhswim.cfd.ControlVolume : The momentum balance on a box.
+    nhswim.cfd.ImmersedBoundary : The forcing and its load.
+    nhswim.cfd.verify_ib.run_cylinder : The run that develops the shedding.
+
+    Examples
+    --------
+    The full comparison develops the shedding first (tens of time units:
+    it is a study of the verification page).  Its step is this: a control
+    volume around the fixed cylinder of :func:`nhswim.cfd.cylinder_setup`
+    is opened before a step and closed after it.  For a body at rest the
+    two drags agree to round-off, here over the first four steps from the
+    impulsive start (8 cells per diameter, domain cut down to
+    ``[-2, 5] x [-2.5, 2.5]``).
+
+    >>> from nhswim.cfd import ControlVolume, cylinder_setup
+    >>> solver, flow, state = cylinder_setup(100.0, 8, dt=0.25 / 8,
+    ...                                      domain=(-2.0, 5.0, -2.5, 2.5))
+    >>> box = ControlVolume(flow, (-1.0, 1.5, -1.25, 1.25))
+    >>> diffs = []
+    >>> for _ in range(4):
+    ...     box.begin(state)
+    ...     _ = flow.step(state)
+    ...     cv = box.end(state)
+    ...     diffs.append(abs(cv.fx - flow.loads["cylinder"].fx))
+    >>> round(2 * flow.loads["cylinder"].fx, 1), max(diffs) < 1e-8
+    (8.7, True)
     """
     from nhswim.cfd.forces import ControlVolume
 
