@@ -91,6 +91,9 @@ CYLINDER_REFERENCES: dict[int, list[dict]] = {
 def taylor_couette_exact(r: np.ndarray, r1: float, r2: float, omega: float) -> np.ndarray:
     """Exact azimuthal velocity ``A r + B / r`` between the cylinders (velocity units).
 
+    The steady circular Couette flow between an inner cylinder turning at
+    ``omega`` and a fixed outer one (no-slip on both).
+
     Parameters
     ----------
     r : ndarray
@@ -180,6 +183,10 @@ def taylor_couette(n: int, *, r1: float = 0.5, r2: float = 1.0, ring: float = 1.
                    width: float = 1.0, return_profile: bool = False) -> dict:
     """Taylor-Couette flow between two immersed cylinders, from rest to ``t_end``.
 
+    The moment on the inner cylinder and the velocity in the gap at the end
+    are compared with :func:`taylor_couette_torque` and
+    :func:`taylor_couette_exact`.
+
     Parameters
     ----------
     n : int
@@ -187,6 +194,9 @@ def taylor_couette(n: int, *, r1: float = 0.5, r2: float = 1.0, ring: float = 1.
     r1, r2, ring : float
         Inner cylinder radius, inner and outer radius of the fixed ring
         (length units), ``0 < r1 < r2 < ring < half_width``.
+    half_width : float
+        Half the side of the box (length units); the ring and its smoothing
+        band must fit inside it.
     omega : float
         Angular velocity of the inner cylinder (1/time).
     nu : float
@@ -286,7 +296,9 @@ def taylor_couette(n: int, *, r1: float = 0.5, r2: float = 1.0, ring: float = 1.
 
 
 def taylor_couette_convergence(ns=(32, 64, 128), **options) -> dict:
-    """:func:`taylor_couette` on several grids with the observed orders between them.
+    """:func:`~nhswim.cfd.verify_ib.taylor_couette` on several grids, with the observed orders.
+
+    The same options on every grid; only the number of cells changes.
 
     Parameters
     ----------
@@ -538,7 +550,11 @@ def run_cylinder(re: float, resolution: str | int = "default", *, cycles: int = 
                  courant: float | None = 0.25,
                  history: bool = False, keep_flow: bool = False, callback=None,
                  domain: tuple[float, float, float, float] | None = None) -> dict:
-    """Flow past the fixed cylinder of :func:`~nhswim.cfd.cylinder.cylinder_setup`.
+    """Flow past the fixed cylinder of :func:`~nhswim.cfd.cylinder_setup`.
+
+    The drag and lift histories are reduced by :func:`shedding_statistics`
+    (shedding flows) or taken at the steady state, with
+    :func:`recirculation_length` (steady flows).
 
     Parameters
     ----------
@@ -546,7 +562,7 @@ def run_cylinder(re: float, resolution: str | int = "default", *, cycles: int = 
         Reynolds number ``U D / nu``.
     resolution : str or int
         Named resolution or cells per diameter (see
-        :func:`~nhswim.cfd.cylinder.cylinder_grid`).
+        :func:`~nhswim.cfd.cylinder_grid`).
     cycles : int
         Shedding flows (``re >= RE_CRITICAL``): run until ``cycles`` complete
         lift periods exist and average over the last ``cycles // 2`` of them.
@@ -559,13 +575,15 @@ def run_cylinder(re: float, resolution: str | int = "default", *, cycles: int = 
         Offset of the cylinder centre from the origin in fine-box cells (the
         sub-cell position study).
     perturb : bool, optional
-        Turn the cylinder briefly (:func:`spin_pulse` with its defaults,
+        Turn the cylinder briefly (``spin_pulse`` with its defaults,
         ``0.5 sin^2`` over ``2 <= t <= 4``) to start shedding early; default
         ``re >= RE_CRITICAL``.
     steady_tol : float
         Steady flows stop once ``max |u(t) - u(t - dT)| / dT`` over the whole
         grid is below ``steady_tol`` (velocity/time units), ``dT =
         check_interval``.
+    check_interval : float
+        Time between the steadiness and shedding checks (``D/U``).
     courant : float
         Fixed time step ``dt = courant h / U`` with ``h`` the fine-box cell
         width, in ``(0, 0.5]`` (the local Courant number near the cylinder,
@@ -582,7 +600,7 @@ def run_cylinder(re: float, resolution: str | int = "default", *, cycles: int = 
         ``callback(flow, state)`` after every step.
     domain : tuple of float, optional
         Another domain ``(x0, x1, y0, y1)`` (blockage studies, see
-        :func:`~nhswim.cfd.cylinder.cylinder_grid`).
+        :func:`~nhswim.cfd.cylinder_grid`).
 
     Returns
     -------
@@ -712,7 +730,7 @@ def cylinder_flow(re: float, resolution: str | int = "default", *, cycles: int =
     Steady flows (``re < RE_CRITICAL``) run from the uniform stream until
     ``max |du/dt| < 1e-4`` (``U^2/D``, checked over each time unit);
     shedding flows are perturbed by a brief rotation of the cylinder
-    (:func:`spin_pulse`) and run until ``cycles`` complete lift periods
+    (``spin_pulse``) and run until ``cycles`` complete lift periods
     exist, the statistics coming from the last ``cycles // 2``.
 
     Parameters
@@ -732,7 +750,7 @@ def cylinder_flow(re: float, resolution: str | int = "default", *, cycles: int =
     -------
     dict
         ``re``, ``resolution``, ``cells_per_diameter``, ``ncells``, ``grid``
-        (:meth:`~nhswim.cfd.grid.Grid.describe`), ``blockage`` (``D/H``),
+        (:meth:`~nhswim.cfd.Grid.describe`), ``blockage`` (``D/H``),
         ``t_end``, ``steps``, ``wall_time_s``, ``cd_mean`` (``2 F_x/(U^2 D)``,
         time mean over the window, or the steady value), ``cl_amplitude``
         (half the peak-to-peak of ``C_L``), ``strouhal`` (``f D/U``, None when
@@ -771,10 +789,15 @@ def shift_study(re: float = 40.0, resolution: str | int = "coarse", shifts=None,
                 t_end: float | None = None, **options) -> dict:
     """Drag of the cylinder displaced by fractions of a cell.
 
+    One :func:`run_cylinder` per offset; a method insensitive to where the
+    body sits on the grid gives the same drag for every one.
+
     Parameters
     ----------
-    re, resolution :
-        As :func:`run_cylinder`.
+    re : float
+        Reynolds number, as :func:`run_cylinder`.
+    resolution : str or int
+        Named resolution or cells per diameter, as :func:`run_cylinder`.
     shifts : sequence of (float, float), optional
         Offsets in cells; default ``(k/10, k/10)`` for ``k = 0..9`` (diagonal).
     t_end : float, optional
@@ -835,8 +858,19 @@ def cv_comparison(re: float = 100.0, resolution: str | int = "default", *,
 
     The flow is developed for ``develop_cycles`` lift periods by
     :func:`run_cylinder`, then stepped over one more period with a
-    :class:`~nhswim.cfd.forces.ControlVolume` on each box of ``boxes``
+    :class:`~nhswim.cfd.ControlVolume` on each box of ``boxes``
     (grid-frame ``(x0, x1, y0, y1)``, inside the uniform fine region).
+
+    Parameters
+    ----------
+    re : float
+        Reynolds number ``U D / nu`` (a shedding flow, ``>= 47``).
+    resolution : str or int
+        Named resolution or cells per diameter, as :func:`run_cylinder`.
+    develop_cycles : int
+        Lift periods run before the compared one, ``>= 2``.
+    boxes : sequence of tuple of float
+        Control-volume boxes ``(x0, x1, y0, y1)`` in diameters.
 
     Returns
     -------

@@ -111,7 +111,7 @@ def towed_cylinder_setup(re: float, per_d: int, tow: float, dt: float, *, speed:
     Returns
     -------
     solver, flow, state
-        As :func:`nhswim.cfd.cylinder.cylinder_setup`, body named ``"cylinder"``.
+        As :func:`nhswim.cfd.cylinder_setup`, body named ``"cylinder"``.
     """
     from nhswim.cfd.coupling import ImmersedFlow
     from nhswim.cfd.solver import Solver
@@ -164,8 +164,8 @@ def galilean_check(re: float = 100.0, per_d: int = 16, t_end: float = 6.0, *,
 
     Both start impulsively at ``t = 0`` with fixed, equal time steps
     ``dt = courant / per_d`` (``D = U = 1``).  The fixed cylinder uses
-    :func:`nhswim.cfd.cylinder.cylinder_setup`; the towed one
-    :func:`towed_cylinder_setup` with tow distance ``t_end``.
+    :func:`nhswim.cfd.cylinder_setup`; the towed one
+    ``towed_cylinder_setup`` of this module with tow distance ``t_end``.
 
     Parameters
     ----------
@@ -192,7 +192,7 @@ def galilean_check(re: float = 100.0, per_d: int = 16, t_end: float = 6.0, *,
     dict
         ``t``, ``cd_fixed``, ``cd_towed`` (histories), ``max_diff`` and
         ``rms_diff`` (towed minus fixed over ``[t_skip, t_end]``),
-        ``max_diff_averaged`` (the same after :func:`cell_average` of both),
+        ``max_diff_averaged`` (the same after ``cell_average`` of both),
         ``max_diff_late`` (cell-averaged, over the second half of the run),
         ``noise_towed``, ``noise_fixed`` (largest deviation of each history
         from its cell average in the window: the cell-crossing ripple),
@@ -200,10 +200,34 @@ def galilean_check(re: float = 100.0, per_d: int = 16, t_end: float = 6.0, *,
         ``max_diff_reported``: the same for the load the flow reports
         (``flow.loads``, which may take the interior momentum differently from
         the Uhlmann load :meth:`ImmersedBoundary.load
-        <nhswim.cfd.ibm.ImmersedBoundary.load>` used for ``cd_*``); with ``refined`` also
+        <nhswim.cfd.ImmersedBoundary.load>` used for ``cd_*``); with ``refined`` also
         ``cd_refined`` (on the coarse times) and ``max_diff_refinement``;
         with ``control_volume`` also ``cd_towed_cv``, ``noise_towed_cv`` and
         ``max_diff_cv`` (control volume against the fixed cylinder).
+
+    See Also
+    --------
+    nhswim.cfd.cylinder_setup : The fixed cylinder in a stream.
+    nhswim.cfd.verify_moving.oscillating_cylinder : A cylinder moving back and forth.
+    nhswim.cfd.verify_moving.accelerating_cylinder : A cylinder accelerated from rest.
+
+    Examples
+    --------
+    Both runs use the full 40 x 30 diameter domain (the towed one longer
+    by the tow), whose set-up alone takes longer than an example may: the
+    comparison (``per_d`` 16 and 32, ``t_end = 6``) is a study of the
+    moving-body verification page.  Its filter is ``cell_average`` of this
+    module, the running mean over the time the body takes to cross one
+    cell: with 8 cells per diameter, ``U = 1`` and ``dt = 1/64`` the window
+    is 8 samples, and a ripple of that period (the cell-crossing noise)
+    averages out exactly; the 4 + 3 samples at the ends are NaN.
+
+    >>> import numpy as np
+    >>> from nhswim.cfd.verify_moving import cell_average
+    >>> t = np.arange(64) / 64
+    >>> avg = cell_average(2.0 + 0.1 * np.sin(2 * np.pi * 8 * t), per_d=8, dt=1 / 64)
+    >>> int(np.isnan(avg).sum()), bool(np.nanmax(np.abs(avg - 2.0)) < 1e-12)
+    (7, True)
     """
     from nhswim.cfd.cylinder import cylinder_setup
 
@@ -262,9 +286,46 @@ def morison_coefficients(t: np.ndarray, force: np.ndarray, velocity: np.ndarray,
     Keulegan & Carpenter 1958).  ``<.>`` is the trapezoidal time mean over
     the samples, which must span whole periods.
 
+    Parameters
+    ----------
+    t : ndarray
+        Sample times (time units), spanning whole periods.
+    force : ndarray
+        In-line force per unit density and depth at ``t`` (``L^3/T^2``).
+    velocity, acceleration : ndarray
+        Body velocity ``u`` and acceleration ``du/dt`` at ``t``.
+    diameter : float
+        Cylinder diameter ``D`` (length units).
+    u_max : float
+        Velocity amplitude ``U_m`` (length/time).
+    omega : float
+        Angular frequency of the motion (1/time).
+
     Returns
     -------
-    cd, ci : float
+    cd : float
+        Drag coefficient ``C_d``.
+    ci : float
+        Inertia coefficient ``C_i``.
+
+    See Also
+    --------
+    nhswim.cfd.verify_moving.oscillating_cylinder : Uses it period by period.
+
+    Examples
+    --------
+    A force built from the Morison formula with ``C_d = 2.09``,
+    ``C_i = 1.45`` (Dütsch et al. at ``KC = 5``: ``omega = 2 pi / 5``), over
+    two periods, is fitted back.
+
+    >>> import numpy as np
+    >>> omega = 2 * np.pi / 5
+    >>> t = np.linspace(0.0, 10.0, 4001)
+    >>> u, a = -np.cos(omega * t), omega * np.sin(omega * t)
+    >>> force = -2.09 * np.abs(u) * u / 2 - 1.45 * np.pi / 4 * a
+    >>> cd, ci = morison_coefficients(t, force, u, a, omega=omega)
+    >>> round(cd, 4), round(ci, 4)
+    (2.09, 1.45)
     """
     t = np.asarray(t, float)
     span = t[-1] - t[0]
@@ -290,11 +351,28 @@ def oscillating_cylinder(per_d: int = 16, periods: int = 5, *, re: float = 100.0
     ``[-3, 3] x [-1.5, 1.5]``; fixed step, a whole number of steps per period
     near ``dt = courant / per_d``.
 
+    Parameters
+    ----------
+    per_d : int
+        Cells per diameter in the fine box (8 to 96).
+    periods : int
+        Periods of the motion to run (1 to 50), from rest.
+    re : float
+        ``U_m D / nu``, in ``(0, 1000]``.
+    kc : float
+        Keulegan-Carpenter number ``U_m / (f D)``, in ``(0, 20]``.
+    courant : float
+        Target ``U_m dt / dx`` of the fixed step.
+    half : float
+        Half-width of the tank (diameters), at least ``3 + KC/(2 pi) + 2``.
+    control_volume : bool
+        Also take the force from a control volume fixed in the grid.
+
     Returns
     -------
     dict
         ``t``, ``fx`` (histories of the Uhlmann load :meth:`ImmersedBoundary.load
-        <nhswim.cfd.ibm.ImmersedBoundary.load>`), ``cd``, ``ci`` (lists: Morison coefficients
+        <nhswim.cfd.ImmersedBoundary.load>`), ``cd``, ``ci`` (lists: Morison coefficients
         of each period), ``cd_last``, ``ci_last`` (last period),
         ``morison_rms`` (RMS difference, last period, between the force and
         the Morison force with Dütsch's coefficients, relative to the force
@@ -306,6 +384,27 @@ def oscillating_cylinder(per_d: int = 16, periods: int = 5, *, re: float = 100.0
         Morison coefficients, last period) and ``cv_diff`` (largest
         ``|F_IB - F_CV|`` over the last period relative to the force amplitude;
         ``cv_diff_reported`` the same for the reported load).
+
+    See Also
+    --------
+    nhswim.cfd.verify_moving.morison_coefficients : The per-period fit.
+    nhswim.cfd.verify_moving.galilean_check : A cylinder towed at constant speed.
+    nhswim.cfd.ControlVolume : The control-volume force of ``control_volume``.
+
+    Examples
+    --------
+    One period at ``KC = 1`` on the coarsest grid (8 cells per diameter) in
+    the smallest tank allowed (``half >= 3 + KC/(2 pi) + 2``): the period is
+    ``KC = 1`` and ``courant = 0.5`` gives ``KC per_d / courant = 16``
+    steps of ``1/16``.  This first period starts from rest; the periodic
+    state (Stokes-Wang: ``C_i = 1 + 4 / sqrt(pi Re/KC) = 1.23`` here) and
+    Dütsch's ``KC = 5`` case are studies of the moving-body verification page.
+
+    >>> r = oscillating_cylinder(8, 1, kc=1.0, courant=0.5, half=5.2)
+    >>> r["steps_per_period"], r["dt"], len(r["t"])
+    (16, 0.0625, 17)
+    >>> round(r["ci"][0], 1)
+    0.8
     """
     from nhswim.cfd.coupling import ImmersedFlow
     from nhswim.cfd.solver import Solver
@@ -391,6 +490,23 @@ def accelerating_cylinder(per_d: int = 16, *, accel: float = 1.0, t_accel: float
     the added mass, ``F_x = rho (pi D^2/4) accel`` (``C_a = 1``); viscous
     drag adds to it as the boundary layer grows.
 
+    Parameters
+    ----------
+    per_d : int
+        Cells per diameter in the fine box (8 to 96).
+    accel : float
+        Acceleration (``D/T^2``), in ``(0, 100)``.
+    t_accel : float
+        Duration of the acceleration, in ``(0, 10)``; the speed stays
+        ``accel t_accel`` after it.
+    t_end : float
+        End time, in ``(0, 10)``; the cylinder may travel at most 1.9 D.
+    re : float
+        ``accel t_accel D / nu``, in ``(0, 1000]``.
+    courant : float
+        Target ``u_max dt / dx`` of the fixed step; the acceleration must
+        span more than ten steps.
+
     Returns
     -------
     dict
@@ -403,6 +519,30 @@ def accelerating_cylinder(per_d: int = 16, *, accel: float = 1.0, t_accel: float
         each force when the acceleration stops (quadratic fits either side,
         extrapolated to ``t_accel``) over the added-mass force, which a
         potential flow would give as exactly 1.
+
+    See Also
+    --------
+    nhswim.cfd.ControlVolume : The momentum balance it compares with.
+    nhswim.cfd.verify_moving.oscillating_cylinder : Periodic acceleration.
+    nhswim.cfd.verify_moving.galilean_check : Constant speed.
+
+    Examples
+    --------
+    The run needs more than ten steps inside the acceleration (the start-up
+    window it leaves out), some 0.5 s even on the coarsest grid: it is a
+    study of the moving-body verification page.  Its tank, 8428 cells at
+    8 cells per diameter, is this one (uniform spacing ``1/8`` in the fine
+    box), and the yardstick is the potential-flow added-mass force
+    ``(pi D^2/4) accel``, ``pi/4`` for ``accel = 1``.
+
+    >>> import math
+    >>> import numpy as np
+    >>> from nhswim.cfd.verify_moving import box_grid
+    >>> grid = box_grid((-12.0, 12.0, -12.0, 12.0), (-3.0, 2.0, -1.5, 1.5), 1 / 8)
+    >>> grid.ncells, float(np.diff(grid.x.faces).min()), float(grid.x.faces[0])
+    (8428, 0.125, -12.0)
+    >>> round(math.pi / 4, 6)
+    0.785398
     """
     from nhswim.cfd.coupling import ImmersedFlow
     from nhswim.cfd.solver import Solver
@@ -467,6 +607,34 @@ def flat_plate_added_inertia(chord: float, pivot_from_centre: float) -> float:
     from its mid-chord, ``I_a = pi b^4/8 + pi b^2 e^2`` (the rotational added
     inertia about the centre plus the normal added mass ``pi b^2`` at arm
     ``e``; e.g. Newman 1977, *Marine Hydrodynamics*, section 4.13).
+
+    Parameters
+    ----------
+    chord : float
+        Chord ``c = 2 b`` of the plate (length units), ``> 0``.
+    pivot_from_centre : float
+        Distance ``e`` of the rotation axis from mid-chord (length units).
+
+    Returns
+    -------
+    float
+        ``I_a`` per unit density and depth (``L^4``).
+
+    See Also
+    --------
+    nhswim.cfd.verify_moving.pitching_plate : Compares it with the moment in phase with
+        the angular acceleration.
+
+    Examples
+    --------
+    A unit chord (``b = 1/2``) about its mid-chord, ``pi/128``, and about
+    its leading edge (``e = 1/2``), ``pi/128 + pi/16 = 9 pi/128``.
+
+    >>> import math
+    >>> round(flat_plate_added_inertia(1.0, 0.0), 6), round(math.pi / 128, 6)
+    (0.024544, 0.024544)
+    >>> round(flat_plate_added_inertia(1.0, 0.5), 6), round(9 * math.pi / 128, 6)
+    (0.220893, 0.220893)
     """
     b = 0.5 * _check_pos("chord", chord)
     return math.pi * b**4 / 8.0 + math.pi * b**2 * float(pivot_from_centre) ** 2
@@ -514,6 +682,30 @@ def pitching_plate(per_chord: int = 32, cycles: int = 10, *, amplitude: float = 
     ``U_ref = speed`` or, at rest, the trailing-edge speed amplitude
     ``amplitude * (2 pi / period) * chord``.
 
+    Parameters
+    ----------
+    per_chord : int
+        Cells per chord in the fine box (8 to 256).
+    cycles : int
+        Pitching cycles to run (2 to 100).
+    amplitude : float
+        Pitch amplitude (rad), in ``(0, 0.8)``.
+    period : float
+        Pitch period (time units), ``> 0``.
+    chord : float
+        Chord ``c`` including the rounded ends (length units), ``> 0``.
+    thickness : float
+        Plate thickness (length units), in ``(0, c/2)``.
+    speed : float
+        Free-stream speed, ``>= 0`` (0: fluid at rest).
+    re : float
+        ``U_ref c / nu``, in ``(0, 1e4]``.
+    courant : float
+        Target ``v_max dt / h`` of the fixed step, with ``v_max`` the stream
+        plus the trailing-edge speed plus ``U_ref``.
+    last : int, optional
+        Cycles over which the ``*_change`` entries are taken.
+
     Returns
     -------
     dict
@@ -527,6 +719,34 @@ def pitching_plate(per_chord: int = 32, cycles: int = 10, *, amplitude: float = 
         (``-<M alpha>/<alpha^2>`` over the last cycle, the apparent added
         moment of inertia) and ``added_inertia_potential`` (thin-plate
         potential flow, :func:`flat_plate_added_inertia`).
+
+    See Also
+    --------
+    nhswim.cfd.verify_moving.flat_plate_added_inertia : The potential-flow added inertia.
+    nhswim.cfd.Plate : The plate's shape.
+    nhswim.cfd.PrescribedMotion : Its pitching motion.
+
+    Examples
+    --------
+    Two cycles in fluid at rest on the coarsest grid (8 cells per chord
+    ``c = 0.5``), at a small amplitude ``0.05`` with a large step
+    (``courant = 0.5``: 11 steps a period).  At rest ``Re`` is based on the
+    trailing-edge speed amplitude ``0.05 (2 pi) 0.5 = pi/20``, so
+    ``nu = (pi/20) c / 500``; the pivot is ``c/2 - thickness/2 = 0.2``
+    from mid-chord, so the potential added inertia is ``pi b^4/8 + pi b^2
+    e^2`` with ``b = 0.25``, ``e = 0.2``.  The moment amplitude changes by
+    about 1 % from the first cycle to the second.  The many-cycle runs are
+    studies of the moving-body verification page.
+
+    >>> import math
+    >>> r = pitching_plate(8, 2, amplitude=0.05, speed=0.0, courant=0.5, thickness=0.1)
+    >>> r["steps_per_period"], round(r["nu"], 10), round(math.pi / 20 * 0.5 / 500, 10)
+    (11, 0.0001570796, 0.0001570796)
+    >>> b, e = 0.25, 0.2
+    >>> round(r["added_inertia_potential"], 6), round(math.pi * (b**4 / 8 + b**2 * e**2), 6)
+    (0.009388, 0.009388)
+    >>> round(r["moment_change"][0], 2)
+    0.01
     """
     from nhswim.cfd.coupling import ImmersedFlow
     from nhswim.cfd.solver import Solver
