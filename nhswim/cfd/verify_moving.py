@@ -529,8 +529,8 @@ def accelerating_cylinder(per_d: int = 16, *, accel: float = 1.0, t_accel: float
     Examples
     --------
     The run needs more than ten steps inside the acceleration (the start-up
-    window it leaves out), some 0.5 s even on the coarsest grid: it is a
-    study of the moving-body verification page.  Its tank, 8428 cells at
+    window it leaves out), too many for an example even on the coarsest
+    grid: it is a study of the moving-body verification page.  Its tank, 8428 cells at
     8 cells per diameter, is this one (uniform spacing ``1/8`` in the fine
     box), and the yardstick is the potential-flow added-mass force
     ``(pi D^2/4) accel``, ``pi/4`` for ``accel = 1``.
