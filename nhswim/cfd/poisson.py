@@ -309,7 +309,7 @@ class SeparableSolver:
         return a @ s
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        """Solve ``(D_x (+) D_y + shift) x = rhs`` for ``x`` of shape :attr:`shape`."""
+        """Solve ``(D_x (+) D_y + shift) x = rhs`` for ``x`` of shape ``shape``."""
         if rhs.shape != self.shape:
             raise ValueError(f"rhs shape {rhs.shape} does not match solver shape {self.shape}")
         if self.singular and self.shift == 0.0:

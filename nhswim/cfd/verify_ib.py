@@ -1,6 +1,6 @@
 """Verification of the immersed boundary on fixed and rotating cylinders.
 
-* Taylor-Couette flow (:func:`taylor_couette`, :func:`taylor_couette_convergence`):
+* Taylor-Couette flow (:func:`~nhswim.cfd.verify_ib.taylor_couette`, :func:`~nhswim.cfd.verify_ib.taylor_couette_convergence`):
   a cylinder of radius ``R1`` turning at ``Omega`` inside a fixed ring of
   inner radius ``R2``, both immersed in a uniform walled box.  The exact
   steady flow is ``u_theta = A r + B / r`` with
@@ -159,7 +159,7 @@ def taylor_couette_torque(nu: float, omega: float, r1: float, r2: float) -> floa
 
     Examples
     --------
-    The defaults of :func:`taylor_couette` (``nu = 0.05``, ``omega = 1``,
+    The defaults of :func:`~nhswim.cfd.verify_ib.taylor_couette` (``nu = 0.05``, ``omega = 1``,
     ``r1 = 0.5``, ``r2 = 1``): ``-4 pi 0.05 0.25 / 0.75 = -pi/15``.
 
     >>> import math
@@ -305,12 +305,12 @@ def taylor_couette_convergence(ns=(32, 64, 128), **options) -> dict:
     ns : sequence of int
         Cells per side of the grids, coarse to fine.
     **options
-        Further arguments of :func:`taylor_couette`, the same for every grid.
+        Further arguments of :func:`~nhswim.cfd.verify_ib.taylor_couette`, the same for every grid.
 
     Returns
     -------
     dict
-        ``n``, ``runs`` (the result of :func:`taylor_couette` on each grid),
+        ``n``, ``runs`` (the result of :func:`~nhswim.cfd.verify_ib.taylor_couette` on each grid),
         ``order_torque``, ``order_profile_rms``, ``order_profile_max``
         (observed orders ``log(e_k / e_{k+1}) / log(h_k / h_{k+1})`` between
         successive grids, of the relative torque error and of the profile errors).
@@ -323,7 +323,7 @@ def taylor_couette_convergence(ns=(32, 64, 128), **options) -> dict:
     Examples
     --------
     Two coarse grids, ``nu = 1`` so that two viscous times ``(r2 - r1)^2 /
-    nu`` pass by ``t_end = 0.5`` (see :func:`taylor_couette`): the torque
+    nu`` pass by ``t_end = 0.5`` (see :func:`~nhswim.cfd.verify_ib.taylor_couette`): the torque
     error falls from 43 % to 35 %, an observed order of
     ``log(0.435/0.355) / log(32/24) = 0.7``; the refinement study of the
     verification page goes to 128 cells.

@@ -50,7 +50,7 @@ class ChainSimulationResult:
         Whether the change fell below ``steady_tol`` and stayed there.
     periods_to_steady : int or None
     efficiency : Efficiency
-        Of the last stroke (whether steady or not; see :attr:`steady`).
+        Of the last stroke (whether steady or not; see ``steady``).
     mean_speed : float
         Displacement of the head over the last stroke per period, m/s.
     turning_rate : float

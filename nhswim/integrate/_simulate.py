@@ -134,7 +134,7 @@ class SimulationResult(SteadyStateAttributes):
     def fourier(self, harmonics: int = 8) -> pd.DataFrame:
         """Fourier coefficients of ``v`` and ``theta`` over the last stroke.
 
-        Computed from the regular samples (see :func:`stroke_fourier`);
+        Computed from the regular samples by the periodic rectangle rule;
         ``harmonics`` must be below half of ``samples_per_period``. Whether
         the run is steady is not checked: see :attr:`steady`.
         """

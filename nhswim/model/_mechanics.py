@@ -346,7 +346,7 @@ class Mechanism:
         return self.qdot[self.index(name)]
 
     def index(self, name: str) -> int:
-        """Position of a coordinate in :attr:`q`."""
+        """Position of a coordinate in ``q``."""
         try:
             return self.names.index(name)
         except ValueError:

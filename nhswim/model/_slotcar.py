@@ -40,7 +40,7 @@ QUANTITIES = ("vdot", "thetadot", "lambda", "thrust", "torque", "power_in", "T",
 class SlotCarEquations:
     """Reduced equations of the slot car as CasADi expressions.
 
-    The expressions depend on the symbols in :attr:`symbols`: the forward
+    The expressions depend on the symbols in ``symbols``: the forward
     speed ``v`` (m/s), the head angle ``theta`` (rad), the tail angle
     ``phi`` and its derivatives ``phi_dot``, ``phi_ddot``, the drag force
     ``D`` (N, kept as a symbol so that any drag law can be inserted), and the
@@ -442,7 +442,7 @@ class SlotCarModel:
         """The symbolic equations behind this model.
 
         Parameters stay symbolic, except ``m2`` and ``J2`` when they are zero
-        in :attr:`params`: those are set to zero so that the printed
+        in ``params``: those are set to zero so that the printed
         equations of a massless tail stay compact.
 
         Examples

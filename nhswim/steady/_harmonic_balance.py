@@ -155,7 +155,7 @@ class HarmonicBalanceResult(SteadyStateAttributes):
 
     @property
     def fourier(self) -> pd.DataFrame:
-        """Alias of :attr:`coefficients` (the name a periodic orbit uses)."""
+        """Alias of ``coefficients`` (the name a periodic orbit uses)."""
         return self.coefficients
 
     def as_vector(self) -> np.ndarray:

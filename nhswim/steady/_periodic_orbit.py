@@ -108,7 +108,7 @@ class PeriodicOrbit(SteadyStateAttributes):
         ``|X(T) - X(0)|`` (max norm) when the orbit's start is integrated
         for one stroke with IDAS: an independent check of the orbit.
     status : str
-        ``"converged"`` (:data:`nhswim._errors.CONVERGED`, the same word for
+        ``"converged"`` (the same word for
         every solver; an orbit that did not converge is never returned).
     iterations : int
         Solver iterations.
@@ -312,7 +312,7 @@ def periodic_orbit(
         forward sensitivities over one stroke, or not at all.
     verify : bool
         Integrate the orbit's start over one stroke with IDAS and report the
-        mismatch as :attr:`PeriodicOrbit.periodicity_error` (an independent
+        mismatch as ``PeriodicOrbit.periodicity_error`` (an independent
         check of the orbit; NaN when not requested).
     harmonics : int
         Number of Fourier harmonics reported in :attr:`PeriodicOrbit.fourier`
