@@ -206,8 +206,9 @@ def _write_equations(gen: str) -> None:
 def _run_studies(gen: str) -> None:
     import runpy
 
-    import nhswim
     from sphinx.util import logging
+
+    import nhswim
 
     log = logging.getLogger("nhswim.docs")
     out = os.path.join(gen, "studies")
@@ -245,9 +246,7 @@ def _run_studies(gen: str) -> None:
         with contextlib.redirect_stdout(printed):
             runpy.run_path(script, run_name="nhswim_docs")["run"](out)
         written = sorted(
-            f
-            for f in os.listdir(out)
-            if before.get(f) != os.stat(os.path.join(out, f)).st_mtime_ns
+            f for f in os.listdir(out) if before.get(f) != os.stat(os.path.join(out, f)).st_mtime_ns
         )
         with open(os.path.join(cache, f"{study}.log"), "w") as fh:
             fh.write(printed.getvalue())

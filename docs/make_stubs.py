@@ -54,8 +54,12 @@ def main(argv: list[str] | None = None) -> int:
             new = set(os.listdir(tmp))
             old = set(os.listdir(target)) if os.path.isdir(target) else set()
             differ = sorted(
-                (new ^ old) | {f for f in new & old if not filecmp.cmp(
-                    os.path.join(tmp, f), os.path.join(target, f), shallow=False)}
+                (new ^ old)
+                | {
+                    f
+                    for f in new & old
+                    if not filecmp.cmp(os.path.join(tmp, f), os.path.join(target, f), shallow=False)
+                }
             )
             if args.check:
                 stale += [os.path.join(folder, f) for f in differ]

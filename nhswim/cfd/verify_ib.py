@@ -1,6 +1,6 @@
 """Verification of the immersed boundary on fixed and rotating cylinders.
 
-* Taylor-Couette flow (:func:`~nhswim.cfd.verify_ib.taylor_couette`, :func:`~nhswim.cfd.verify_ib.taylor_couette_convergence`):
+* Taylor-Couette flow (:func:`taylor_couette`, :func:`taylor_couette_convergence`):
   a cylinder of radius ``R1`` turning at ``Omega`` inside a fixed ring of
   inner radius ``R2``, both immersed in a uniform walled box.  The exact
   steady flow is ``u_theta = A r + B / r`` with

@@ -307,9 +307,12 @@ def _last_stroke_efficiency(model, last: pd.DataFrame, U: float, dtheta: float) 
         nrm = np.hypot(*d)
         if nrm > 0:
             d = d / nrm
-            thrust = sum(
-                rows[f"Fx_{f}"].to_numpy() * d[0] + rows[f"Fy_{f}"].to_numpy() * d[1]
-                for f in model.fin_names
+            thrust = np.sum(
+                [
+                    rows[f"Fx_{f}"].to_numpy() * d[0] + rows[f"Fy_{f}"].to_numpy() * d[1]
+                    for f in model.fin_names
+                ],
+                axis=0,
             )
     return stroke_efficiency(
         w,

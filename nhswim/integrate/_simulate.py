@@ -438,8 +438,9 @@ def _stroke_resolution(on_grid: pd.DataFrame, n: int) -> float:
     agrees with the full one to round-off when the samples resolve the
     stroke.
     """
-    v_last = on_grid["v"].to_numpy()[-(n + 1) : -1]
-    return float(abs(np.mean(v_last[::2]) - np.mean(v_last)) / max(abs(np.mean(v_last)), 1e-300))
+    v_last = on_grid["v"].to_numpy(dtype=float)[-(n + 1) : -1]
+    mean = float(np.mean(v_last))
+    return abs(float(np.mean(v_last[::2])) - mean) / max(abs(mean), 1e-300)
 
 
 def _frame(model: SlotCarModel, t: np.ndarray, X: np.ndarray) -> pd.DataFrame:

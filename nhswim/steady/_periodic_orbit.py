@@ -502,7 +502,9 @@ def _make_orbit(model, prob, sol: _Solution, floquet, verify, harmonics) -> Peri
         lazy["monodromy"] = sol.monodromy
     per_err = math.nan
     if floquet == "idas" or verify:
-        numeric = numeric if numeric is not None else SlotCarModel._from_equations(p, model.equations)
+        numeric = (
+            numeric if numeric is not None else SlotCarModel._from_equations(p, model.equations)
+        )
         X0 = prob.unpack(sol.w)[0][:, 0]
         mult_idas, end = floquet_multipliers(numeric, X0)
         per_err = float(np.max(np.abs(end - X0))) if verify else math.nan

@@ -192,7 +192,10 @@ class ChainOrbitProblem:
         return (np.arange(self.elements)[:, None] + self.scheme.tau[None, 1:]) / self.elements
 
     def guess_from(self, frame: pd.DataFrame, T: float) -> np.ndarray:
-        """Unknowns interpolated from one stroke of a :func:`~nhswim.integrate.simulate_chain` frame."""
+        """Unknowns interpolated from one stroke of a simulated chain's frame.
+
+        The frame is a :func:`~nhswim.integrate.simulate_chain` result's.
+        """
         t = frame["t"].to_numpy() - frame["t"].iloc[0]
         cols = {n: frame[n].to_numpy().copy() for n in self.names}
         delta = []
