@@ -1,6 +1,7 @@
 """The ``nhswim simulate`` command line."""
 
 import json
+import math
 
 import pandas as pd
 import pytest
@@ -44,7 +45,15 @@ def test_simulate_writes_csv_plot_and_folder(tmp_path, capsys):
     assert png.stat().st_size > 10_000
     summary = json.loads((folder / "summary.json").read_text())
     assert summary["U_s"] is None and summary["model"] == "cubic"
-    assert (folder / "overview.png").exists() and (folder / "simulation.csv").exists()
+    assert summary["params"]["a"] == 0.1 and summary["periods"] == 8
+    # the run starts from rest at x = 0 and ends after 8 periods 2 pi / omega
+    omega = summary["params"]["omega"]
+    assert (df["t"].iloc[0], df["x"].iloc[0], df["v"].iloc[0]) == (0.0, 0.0, 0.0)
+    assert df["t"].iloc[-1] == pytest.approx(8 * 2 * math.pi / omega, rel=1e-14)
+    # the folder holds the same samples as --out and a real plot
+    pd.testing.assert_frame_equal(pd.read_csv(folder / "simulation.csv"), df)
+    assert (folder / "overview.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (folder / "overview.png").stat().st_size > 10_000
 
 
 @pytest.mark.parametrize(

@@ -12,10 +12,10 @@ import math
 
 import numpy as np
 import pytest
+import scipy.optimize
 
-from nhswim import ConvergenceError, Params, SlotCarModel, SteadyState, simulate
+from nhswim import ConvergenceError, Params, SlotCarModel, simulate
 from nhswim.steady._harmonic_balance import (
-    HarmonicBalanceResult,
     _vector_from_table,
     default_samples,
     harmonic_balance,
@@ -123,7 +123,12 @@ def test_fourier_coefficients_match_a_long_simulation(full, full_run):
 def test_projected_residual_vanishes_independently_checked(which, H, full, cubic):
     model = full if which == "full" else cubic
     hb = harmonic_balance(model, H)
-    N, w, T = hb.samples, model.params.omega, model.params.period
+    # projected on a grid of our own, 1024 points per stroke, not the solver's
+    # hb.samples (48 and 13 to 49 here): its projections are then the exact
+    # Galerkin integrals to round-off, so this also checks that the solver's
+    # sample count leaves no aliasing error above 1e-10
+    assert hb.samples < 64
+    N, w, T = 1024, model.params.omega, model.params.period
     t = np.arange(N) * (T / N)
     vec = hb.as_vector()
     n = 2 * H + 1
@@ -156,10 +161,12 @@ def test_projected_residual_vanishes_independently_checked(which, H, full, cubic
 def test_result_summary_matches_the_simulated_steady_state(full, full_run):
     hb = harmonic_balance(full, 6)
     ss = full_run.require_steady()
-    assert isinstance(hb, HarmonicBalanceResult)
-    assert isinstance(hb.steady_state, SteadyState)
     for name in ("U_s", "theta_c", "theta_s", "theta_amplitude"):
         assert getattr(hb, name) == pytest.approx(getattr(ss, name), rel=1e-8, abs=1e-10), name
+        # the steady-state record and the JSON summary carry the same values
+        # against the simulation, not against the result's own attribute
+        assert getattr(hb.steady_state, name) == pytest.approx(getattr(ss, name), rel=1e-8), name
+        assert hb.summary()[name] == pytest.approx(getattr(ss, name), rel=1e-8), name
     # the simulation's peak is the largest of 64 samples, ours is refined
     assert ss.theta_peak <= hb.theta_peak < ss.theta_peak * (1 + 1e-3)
     fine = hb.evaluate(np.linspace(0, full.params.period, 20001))
@@ -170,14 +177,31 @@ def test_result_summary_matches_the_simulated_steady_state(full, full_run):
     assert hb.mean_thrust == pytest.approx(ss.mean_thrust, rel=1e-8)
     # massless tail: stroke-mean thrust balances the mean drag
     assert hb.mean_thrust == pytest.approx(hb.mean_drag, rel=1e-10)
-    assert hb.theta_amplitude == pytest.approx(math.hypot(hb.theta_c, hb.theta_s))
-    assert hb.theta_phase == pytest.approx(math.atan2(hb.theta_c, hb.theta_s))
+    # amplitude and phase by a different algorithm: a nonlinear least-squares
+    # fit of theta_0 + A sin(omega t + phase) to the simulation's last stroke
+    # (64 regular samples; the higher harmonics are orthogonal to the fit's)
+    last = full_run.frame.iloc[-65:-1]
+    w = full.params.omega
+
+    def misfit(p):
+        return p[0] + p[1] * np.sin(w * last["t"].to_numpy() + p[2]) - last["theta"].to_numpy()
+
+    # started from the samples' half range and the phase that puts sin's crest
+    # at the largest sample
+    th, i = last["theta"].to_numpy(), int(last["theta"].to_numpy().argmax())
+    guess = [0.0, np.ptp(th) / 2, math.pi / 2 - w * last["t"].iloc[i]]
+    fit = scipy.optimize.least_squares(misfit, guess, xtol=1e-15, ftol=1e-15).x
+    phase = math.remainder(fit[2], 2 * math.pi)  # to [-pi, pi]
+    assert fit[1] > 0 and abs(fit[0]) < 1e-12  # a symmetric stroke: no mean angle
+    assert hb.theta_amplitude == pytest.approx(fit[1], rel=1e-8)
+    assert hb.theta_phase == pytest.approx(phase, abs=1e-8)
     frame = hb.evaluate(np.linspace(0, 2 * full.params.period, 9))
     assert list(frame.columns) == ["t", "v", "theta", "phi", "lambda", "thrust"]
     assert np.allclose(frame["v"].iloc[:5], frame["v"].iloc[4:].to_numpy())  # periodic
     assert frame["lambda"].max() <= hb.lambda_max + 1e-12
     s = hb.summary()
-    assert s["harmonics"] == 6 and s["model"] == "full" and s["U_s"] == hb.U_s
+    assert s["harmonics"] == 6 and s["model"] == "full"
+    assert s["U_s"] == pytest.approx(ss.U_s, rel=1e-8)  # against the simulation
     assert hb.params == full.params and hb.status == "converged"
 
 

@@ -108,7 +108,14 @@ def test_not_steady_reports_no_steady_values():
     assert not res.steady and res.periods_to_steady is None
     assert math.isnan(res.U_s) and math.isnan(res.lambda_max)
     assert res.summary()["U_s"] is None
-    assert res.last_stroke().U_s > 0  # the unconverged value is still there, labelled
+    # the unconverged value is still there, labelled: the mean of the last
+    # stroke's 64 samples, i.e. the distance swum (x from the integrator) over
+    # T less the rectangle rule's end correction (v_end - v_start) / (2 n) of a
+    # speed that still grows (the remainder is O(h^2): 6e-7 relative here)
+    T, df = model.params.period, res.frame
+    dx, dv = (df[c].iloc[-1] - df[c].iloc[-65] for c in ("x", "v"))
+    assert df["t"].iloc[-1] - df["t"].iloc[-65] == pytest.approx(T, rel=1e-14)
+    assert res.last_stroke().U_s == pytest.approx(dx / T - dv / (2 * 64), rel=5e-6)
     with pytest.raises(SteadyStateNotReached, match="run more periods"):
         res.require_steady()
 
@@ -155,13 +162,29 @@ def test_bad_arguments(kwargs, text):
 
 
 def test_fourier_of_the_last_stroke(baseline):
-    _, res = baseline
+    model, res = baseline
     tab = res.fourier(3)
     assert list(tab.columns) == ["k", "v_cos", "v_sin", "theta_cos", "theta_sin"]
-    # same numbers as the steady summary (to the last bits of the matrix product)
-    assert tab["v_cos"][0] == pytest.approx(res.U_s, rel=1e-14)
-    assert tab["theta_cos"][1] == pytest.approx(res.theta_c, rel=1e-12)
-    assert tab["theta_sin"][1] == pytest.approx(res.theta_s, rel=1e-12)
+    # independently, by NumPy's FFT of the last stroke's 64 samples: the stroke
+    # starts at t = 119 T, a whole number of periods, so with X_k = sum_j y_j
+    # exp(-2 pi i j k / n): y_cos[k] = 2 Re(X_k) / n, y_sin[k] = -2 Im(X_k) / n
+    # (to 1e-12: the table's cos(k omega t) at t ~ 120 T carry round-off ~ 1e-13)
+    last = res.frame.iloc[-65:-1]
+    n = len(last)
+    assert last["t"].iloc[0] == pytest.approx(119 * model.params.period, rel=1e-14)
+    for name in ("v", "theta"):
+        X = np.fft.rfft(last[name].to_numpy())[:4]
+        scale = np.where(np.arange(4) == 0, 1.0, 2.0) / n
+        np.testing.assert_allclose(tab[f"{name}_cos"], scale * X.real, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(tab[f"{name}_sin"], -scale * X.imag, rtol=0, atol=1e-12)
+    # the mean speed is the distance swum over the stroke, from the integrated x
+    dx = res.frame["x"].iloc[-1] - res.frame["x"].iloc[-65]
+    assert tab["v_cos"][0] == pytest.approx(dx / model.params.period, rel=1e-8)
+    assert res.U_s == pytest.approx(dx / model.params.period, rel=1e-8)
+    # theta_c, theta_s are the first harmonic of this table
+    assert (res.theta_c, res.theta_s) == pytest.approx(
+        (tab["theta_cos"][1], tab["theta_sin"][1]), rel=1e-12
+    )
     # the head angle has odd harmonics only, the speed even ones (stroke symmetry)
     assert abs(tab["theta_cos"][2]) < 1e-9 and abs(tab["v_cos"][1]) < 1e-9
     with pytest.raises(ValueError, match="harmonics = 40"):
