@@ -1,0 +1,93 @@
+"""Tests for real gaps left by the mutation run of the model half (issue 10 part 9).
+
+``mutmut`` (configured in ``pyproject.toml``, numbers in
+docs/verification.rst) let these changes through; each test below fails
+on one of them, against a value derived by hand in its comment.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from nhswim import Params, blasius_drag_coefficient
+from nhswim.integrate._stroke import periodic_extrema, stroke_peaks
+
+UNIT = dict(rho=1.0, A_f=1.0, nu=1.0, L=1.0)
+
+
+# ------------------------------------------------------- the drag coefficient
+@pytest.mark.parametrize("field", ["k", "rho", "A_f", "nu", "L"])
+def test_blasius_refuses_a_zero_input(field):
+    # zero is out of range as much as a negative value (mutant: x < 0)
+    with pytest.raises(ValueError, match=rf"^{field} = 0.0 is out of range: must be > 0$"):
+        blasius_drag_coefficient(**{"k": 1.0, **UNIT, field: 0.0})
+
+
+def test_blasius_near_the_top_of_the_float_range():
+    # k rho = 1e310 overflows, the result 1e10 * 1e300 * 1e-10 = 1e300 does not
+    # (ln 1e300 = 690.8 < ln(max float) = 709.8); a wrong log_b sends it to the error
+    b = blasius_drag_coefficient(k=1e10, rho=1e300, A_f=1e-10, nu=1.0, L=1.0)
+    assert b == pytest.approx(1e300, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "inputs, field, decade",
+    [
+        # k rho = 1e318: the message gives the decade of b, 318
+        (dict(k=1e308, rho=1e10), "k", 318),
+        # b = 1e10 * 1e200 * sqrt(1e200) = 1e310: rho's factor 1e200 beats nu's 1e100
+        (dict(k=1e10, rho=1e200, nu=1e200), "rho", 310),
+        # b = 1e300 / sqrt(1e-308) = 1e454: L's factor 1e154 beats the three 1e100
+        (dict(k=1e100, rho=1e100, A_f=1e100, L=1e-308), "L", 454),
+    ],
+)
+def test_blasius_overflow_message_names_the_input_and_the_decade(inputs, field, decade):
+    with pytest.raises(ValueError, match=rf"^{field} = .* overflows \(about 10\^{decade}\)"):
+        blasius_drag_coefficient(**{"k": 1.0, **UNIT, **inputs})
+
+
+# --------------------------------------------------------- the stroke bound
+def test_stroke_bound_of_a_long_head():
+    # l1 = 2 l2: the fin arm l1 cos(a) + l2 vanishes at a = acos(-1/2) = 2 pi / 3
+    p = Params.table1()
+    l2 = p.l2
+    assert Params.table1(l1=2 * l2, a=2.09).a == 2.09  # 2.0900 < 2.0944: allowed
+    with pytest.raises(ValueError, match=r"^a = 2.1 is out of range: .* must be < 2.0944 rad"):
+        Params.table1(l1=2 * l2, a=2.1)
+    # the arm counts as vanishing below 1e-9 (l1 + l2): a = acos((arm - l2) / l1)
+    # for an arm of 5e-10 (l1 + l2) is refused, for 2e-9 (l1 + l2) allowed
+    l1 = 2 * l2
+    for frac, refused in ((5e-10, True), (2e-9, False)):
+        a = math.acos((frac * (l1 + l2) - l2) / l1)
+        if refused:
+            with pytest.raises(ValueError, match="vanishes on the stroke"):
+                Params.table1(l1=l1, a=a)
+        else:
+            assert Params.table1(l1=l1, a=a).a == a
+
+
+# ------------------------------------------------------------ stroke peaks
+def test_periodic_extrema_of_three_samples():
+    # samples 0, 1, 0: interpolant 1/3 + (2/3) cos(2 pi (s - 1) / 3), whose
+    # minimum -1/3 lies between samples (not the smallest sample, 0)
+    hi, lo = periodic_extrema([0.0, 1.0, 0.0])
+    assert hi == pytest.approx(1.0, abs=1e-14)
+    assert lo == pytest.approx(-1.0 / 3.0, abs=1e-12)
+
+
+def test_periodic_extrema_counts_the_nyquist_cosine_once():
+    # (-1)^j on 8 points is cos(pi s): extrema +-1 (counted twice it would be 2 cos)
+    hi, lo = periodic_extrema((-1.0) ** np.arange(8))
+    assert (hi, lo) == pytest.approx((1.0, -1.0), abs=1e-14)
+
+
+def test_stroke_peaks_of_a_biased_stroke():
+    # theta = -0.1 + 0.2 sin: largest |theta| is 0.3 (at the trough), half the
+    # peak-to-peak excursion 0.2
+    t = np.arange(64) / 64
+    peak, amplitude = stroke_peaks(-0.1 + 0.2 * np.sin(2 * np.pi * t))
+    assert peak == pytest.approx(0.3, rel=1e-12)
+    assert amplitude == pytest.approx(0.2, rel=1e-12)
