@@ -91,3 +91,27 @@ def test_stroke_peaks_of_a_biased_stroke():
     peak, amplitude = stroke_peaks(-0.1 + 0.2 * np.sin(2 * np.pi * t))
     assert peak == pytest.approx(0.3, rel=1e-12)
     assert amplitude == pytest.approx(0.2, rel=1e-12)
+
+
+# ----------------------------------------------------------- the CFD preset
+def test_cfd_matched_preset_is_the_documented_one():
+    # body length 2 l1 + 2 l2 = 1, one tail beat per unit time, a massless tail;
+    # drag: Blasius 1.328 rho A_f sqrt(nu / L) with rho = 1, A_f = L = l2 and
+    # the re3 viscosity nu = 2 (2 l2) sin(a) / 5.1e3 = 2.5944e-5
+    p = Params.cfd_matched()
+    assert 2 * p.l1 + 2 * p.l2 == pytest.approx(1.0, rel=1e-15) and p.l2 == 0.1665
+    assert (p.m1, p.J1, p.m2, p.J2, p.a) == (0.068, 0.003, 0.0, 0.0, 0.2)
+    assert p.omega == pytest.approx(2 * math.pi, rel=1e-15)
+    nu = 2 * 0.333 * math.sin(0.2) / 5.1e3
+    assert nu == pytest.approx(2.5944e-5, rel=1e-4)
+    assert p.drag == pytest.approx(1.328 * 0.1665 * math.sqrt(nu / 0.1665), rel=1e-14)
+
+
+def test_physical_drag_on_a_given_base():
+    # every field but drag comes from base; a base that is not a Params is refused
+    base = Params.cfd_matched()
+    p = Params.with_physical_drag(rho=2.0, A_f=0.1, nu=1e-4, L=0.5, base=base)
+    assert (p.m1, p.J1, p.l1, p.omega) == (base.m1, base.J1, base.l1, base.omega)
+    assert p.drag == pytest.approx(1.328 * 2.0 * 0.1 * math.sqrt(1e-4 / 0.5), rel=1e-14)
+    with pytest.raises(TypeError, match=r"^base must be a nhswim.Params or None, got dict$"):
+        Params.with_physical_drag(rho=2.0, A_f=0.1, nu=1e-4, L=0.5, base={"a": 0.1})
