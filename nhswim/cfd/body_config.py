@@ -566,7 +566,7 @@ class ImmersedCase:
 
     @property
     def bodies(self) -> list[Body]:
-        """The bodies, in the order of :attr:`specs`."""
+        """The bodies, in the order of ``specs``."""
         return self.flow.bodies
 
     def choose_dt(self, s: FlowState) -> float:

@@ -85,7 +85,7 @@ class ControlVolume:
         nearest grid line.  The snapped box must lie at least 2 cells inside
         the domain and contain each body it touches together with its
         smoothing band (:meth:`ImmersedBoundary.band
-        <nhswim.cfd.ibm.ImmersedBoundary.band>`); a ValueError names the edge
+        <nhswim.cfd.ImmersedBoundary.band>`); a ValueError names the edge
         otherwise.
     about : tuple of float
         Point of the moments (grid frame).

@@ -274,7 +274,7 @@ class ImmersedBoundary:
     -----
     Calling the instance, ``ib(t_new, dt, u_hat, v_hat)``, returns the
     forcing ``(fu, fv)`` and keeps the forced faces of every body in
-    :attr:`patches` for :meth:`load`.
+    ``patches`` for :meth:`load`.
 
     A shape with a finite ``margin`` (a tabulated foil, also inside a
     union) must have ``margin`` at least the smoothing half-width ``eps`` of
@@ -356,7 +356,7 @@ class ImmersedBoundary:
         self._backend = check_backend(name)
 
     def reset_timers(self) -> None:
-        """Zero :attr:`timers`."""
+        """Zero ``timers``."""
         self.timers = {"fractions": 0.0, "forcing": 0.0, "loads": 0.0, "calls": 0}
 
     # ---- fractions -------------------------------------------------------------

@@ -287,7 +287,7 @@ class FreeMotion(Motion):
         ``J / (rho depth)`` about the pivot (``L^4``), required, ``> 0``,
         when ``theta`` is free.
     free : sequence of str
-        Free degrees of freedom, a non-empty subset of :data:`DOFS`.
+        Free degrees of freedom, a non-empty subset of ``DOFS`` (``("x", "y", "theta")``).
     position : pair of float
         Initial position of the pivot (length).
     theta : float
@@ -460,9 +460,9 @@ class FreeMotion(Motion):
         Parameters
         ----------
         fluid : array_like, shape (3,), optional
-            Fluid load of the accepted step, kept as :attr:`fluid`.
+            Fluid load of the accepted step, kept as ``fluid``.
         relaxation : float, optional
-            Relaxation factor to keep as :attr:`relaxation`.
+            Relaxation factor to keep as ``relaxation``.
         """
         if self._trial is None:
             raise RuntimeError("commit() without set_trial()")

@@ -234,7 +234,7 @@ def calibrated_model(
 ) -> tuple[SlotCarModel, PeriodicOrbit, float]:
     """The model, its orbit and the calibration error at a target steady speed.
 
-    At the default knife edge this is :func:`nhswim.steady.calibrate_drag`;
+    At the default knife edge this is :func:`nhswim.calibrate_drag`;
     elsewhere the same search (Brent's method on ``log(drag)``, each orbit
     warm-started from the previous) runs on the model with its knife edge at
     ``fin_position``.
@@ -543,7 +543,7 @@ def validate(
     Returns
     -------
     pandas.DataFrame
-        The rows of :attr:`Comparison.row`.
+        The rows of ``Comparison.row``.
 
     Raises
     ------
