@@ -115,3 +115,24 @@ def test_physical_drag_on_a_given_base():
     assert p.drag == pytest.approx(1.328 * 2.0 * 0.1 * math.sqrt(1e-4 / 0.5), rel=1e-14)
     with pytest.raises(TypeError, match=r"^base must be a nhswim.Params or None, got dict$"):
         Params.with_physical_drag(rho=2.0, A_f=0.1, nu=1e-4, L=0.5, base={"a": 0.1})
+
+
+# ------------------------------------------------- Floquet integrator cache
+def test_floquet_integrator_is_cached_per_tolerance():
+    # The monodromy integrator is cached on the model; a second call with
+    # other tolerances must build its own (mutant: key = None reused the
+    # first). Reference: the multipliers of a fresh model at the tight
+    # tolerances. A loose first call must not leak into the tight one.
+    from nhswim import SlotCarModel, periodic_orbit
+    from nhswim.steady import floquet_multipliers
+
+    fresh = SlotCarModel(Params.table1())
+    x0 = periodic_orbit(fresh, elements=10, degree=4, solver="newton").initial_state
+    tight, _ = floquet_multipliers(fresh, x0)
+
+    model = SlotCarModel(Params.table1())
+    loose, _ = floquet_multipliers(model, x0, rtol=1e-3, atol=1e-3)
+    again, _ = floquet_multipliers(model, x0)
+    tight, loose, again = (np.sort(np.abs(m)) for m in (tight, loose, again))
+    assert np.max(np.abs(loose - tight)) > 1e-8  # the loose call really is different
+    np.testing.assert_allclose(again, tight, rtol=0, atol=1e-13)
