@@ -136,3 +136,113 @@ def test_floquet_integrator_is_cached_per_tolerance():
     tight, loose, again = (np.sort(np.abs(m)) for m in (tight, loose, again))
     assert np.max(np.abs(loose - tight)) > 1e-8  # the loose call really is different
     np.testing.assert_allclose(again, tight, rtol=0, atol=1e-13)
+
+
+# ------------------------------------ the collocation's periodic recursion
+def _cyclic_reference(M, c):
+    """The periodic solution of x_{k+1} = M_k x_k + c_k (x_K = x_0) from one
+    dense solve of the whole cyclic block system: an independent algorithm."""
+    K, m, _ = M.shape
+    A = np.eye(K * m)
+    for k in range(K):
+        j = (k + 1) % K
+        A[j * m : (j + 1) * m, k * m : (k + 1) * m] -= M[k]
+    rhs = np.zeros(K * m)
+    for k in range(K):
+        j = (k + 1) % K
+        rhs[j * m : (j + 1) * m] += c[k]
+    return np.linalg.solve(A, rhs).reshape(K, m)
+
+
+@pytest.mark.parametrize("m", [2, 3])
+@pytest.mark.parametrize("with_c", [True, False])
+def test_periodic_recursion_against_the_cyclic_system(m, with_c):
+    # the 2-state path runs on Python floats, the others on arrays: both must
+    # give the monodromy M_{K-1} ... M_0 and the periodic solution
+    from functools import reduce
+
+    from nhswim.steady._collocation import _periodic_recursion
+
+    rng = np.random.default_rng(7 + m)
+    K = 6
+    M = 0.6 * rng.standard_normal((K, m, m))
+    c = rng.standard_normal((K, m)) if with_c else None
+    P, x = _periodic_recursion(M, c)
+    P_ref = reduce(lambda acc, Mk: Mk @ acc, M, np.eye(m))
+    np.testing.assert_allclose(P, P_ref, rtol=0, atol=1e-13)
+    if not with_c:
+        assert x is None
+        return
+    np.testing.assert_allclose(x, _cyclic_reference(M, c), rtol=0, atol=1e-12)
+
+
+def test_periodic_recursion_refuses_a_unit_multiplier():
+    from nhswim.steady._collocation import _periodic_recursion
+
+    # every M_k the identity: P = I and I - P is singular
+    M = np.tile(np.eye(2), (4, 1, 1))
+    with pytest.raises(np.linalg.LinAlgError, match="singular"):
+        _periodic_recursion(M, np.ones((4, 2)))
+
+
+# ------------------------------------------------ the real-vector argument
+def test_real_vector_accepts_numbers_and_names_the_bad_entry():
+    from nhswim.steady._arguments import real_vector
+
+    # arrays of ints and floats, lists, tuples and nested lists flatten to floats
+    np.testing.assert_array_equal(real_vector("a", np.array([1, 2])), [1.0, 2.0])
+    assert real_vector("a", np.array([1, 2])).dtype == np.float64
+    np.testing.assert_array_equal(real_vector("a", [0.5, 2]), [0.5, 2.0])
+    np.testing.assert_array_equal(real_vector("a", ((1.0,), (3,))), [1.0, 3.0])
+    np.testing.assert_array_equal(real_vector("a", 0.25), [0.25])
+    # refused: strings, bytes, mappings, None (TypeError, the name given)
+    for bad in ("0.1", b"0.1", {"a": 1}, None):
+        with pytest.raises(TypeError, match=r"^a must be a sequence of real numbers, got "):
+            real_vector("a", bad)
+    # a non-number entry is named with its index; booleans are not numbers
+    with pytest.raises(TypeError, match=r"a\[1\]"):
+        real_vector("a", [0.1, "x"])
+    with pytest.raises(TypeError, match=r"a\[0\]"):
+        real_vector("a", [True, 0.2])
+    # the first non-finite entry is named with its index and value
+    with pytest.raises(ValueError, match=r"^a: entry 2 = inf is out of range: must be finite$"):
+        real_vector("a", [0.1, 0.2, np.inf, np.nan])
+    with pytest.raises(ValueError, match=r"^a: entry 0 = nan is out of range"):
+        real_vector("a", np.array([np.nan, 1.0]))
+
+
+# ------------------------------------------- arclength step-size control
+def test_arclength_steps_grow_by_half_up_to_max_step_on_a_straight_branch():
+    # On the straight branch w = 2 mu the secant predictor is exact, so every
+    # correction converges at once and each step is 1.5 times the last, capped
+    # at max_step: increments of s (the weighted arclength, sqrt(dw^2 + dmu^2)
+    # here) 0.05, 0.075, 0.1125, 0.16875, then 0.2 to the end; the tangent's
+    # mu component is 1/sqrt(5) all along and no fold is reported.
+    import casadi as ca
+
+    from nhswim.steady import ArclengthSolver
+
+    w, mu, p = ca.SX.sym("w"), ca.SX.sym("mu"), ca.SX.sym("p", 0, 1)
+    solver = ArclengthSolver(ca.Function("G", [w, mu, p], [w - 2 * mu]))
+    pts, reason = solver.follow(
+        (np.array([0.0]), 0.0),
+        (np.array([0.02]), 0.01),
+        lambda m: m >= 1.0,
+        step=0.05,
+        min_step=1e-4,
+        max_step=0.2,
+    )
+    assert reason == "reached the end of the parameter range"
+    ds = np.diff([q.s for q in pts])
+    assert ds[0] == pytest.approx(math.sqrt(5) * 0.01, abs=1e-12)
+    np.testing.assert_allclose(ds[1:5], [0.05, 0.075, 0.1125, 0.16875], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(ds[5:], 0.2, rtol=0, atol=1e-10)
+    # mu passes 1 on the first point past it: 0.01 + (0.05 + ... + 0.2 k) / sqrt(5)
+    assert pts[-2].mu < 1.0 <= pts[-1].mu
+    assert len(pts) == 2 + 4 + math.ceil(
+        (math.sqrt(5) * (1.0 - 0.01) - (0.05 + 0.075 + 0.1125 + 0.16875)) / 0.2
+    )
+    for q in pts[2:]:
+        assert q.w[0] == pytest.approx(2 * q.mu, abs=1e-10)
+        assert q.tangent_mu == pytest.approx(1 / math.sqrt(5), abs=1e-12)
+        assert q.events == []
