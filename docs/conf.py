@@ -143,8 +143,7 @@ def _tree_digest(root: str, suffixes: tuple[str, ...]) -> str:
             if name.endswith(suffixes):
                 path = os.path.join(base, name)
                 h.update(os.path.relpath(path, root).encode())
-                with open(path, "rb") as fh:
-                    h.update(hashlib.sha256(fh.read()).digest())
+                h.update(_file_digest(path).encode())
     return h.hexdigest()
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import json
 import os
 import sys
@@ -251,13 +252,15 @@ def run_periodic(args) -> int:
 
 def orbit_settings(args, **extra) -> dict:
     """The numerical settings of a collocation solve (``periodic``, ``sweep``)."""
+    from nhswim.steady._orbit_problem import ORBIT_TOL
+
     return {
         "method": "direct collocation, one stroke, periodic",
         "elements": args.elements,
         "degree": args.degree,
         "scheme": args.scheme,
         "solver": getattr(args, "solver", "newton"),
-        "newton_abstol": 1e-12,
+        "newton_abstol": ORBIT_TOL,
         "floquet": "collocation monodromy",
         "model": args.model,
         "swimmer": args.swimmer,
@@ -282,7 +285,8 @@ def run_hb(args) -> int:
             "hold_speed": res.hold_speed,
             "samples": res.samples,
             "solver": res.solver,
-            "tol": 1e-12,
+            # the tolerance harmonic_balance was called with (its default)
+            "tol": inspect.signature(harmonic_balance).parameters["tol"].default,
             "model": args.model,
         }
         doc = describe(res.summary(), parameters=res.params.as_dict(), settings=settings)

@@ -52,6 +52,11 @@ _MONODROMY_STEP = 1e-13
 _DENSE_LIMIT = 200
 
 
+#: Residual tolerance of the orbit solvers: IPOPT's ``tol`` and
+#: ``constr_viol_tol``, the Newton iterations' ``abstol``.
+ORBIT_TOL = 1e-12
+
+
 def square_system_solver(name: str, kind: str, options: dict | None, w, p, g, residual):
     """IPOPT or CasADi Newton solver of a square collocation system ``g(w, p) = 0``.
 
@@ -75,14 +80,14 @@ def square_system_solver(name: str, kind: str, options: dict | None, w, p, g, re
             "ipopt.print_level": 0,
             "ipopt.sb": "yes",
             "print_time": False,
-            "ipopt.tol": 1e-12,
-            "ipopt.constr_viol_tol": 1e-12,
+            "ipopt.tol": ORBIT_TOL,
+            "ipopt.constr_viol_tol": ORBIT_TOL,
             "ipopt.max_iter": 200,
         }
         opts.update({f"ipopt.{k}": v for k, v in (options or {}).items()})
         return ca.nlpsol(name, "ipopt", {"x": w, "p": p, "f": 0, "g": g}, opts)
     if kind == "newton":
-        newton: dict[str, Any] = {"abstol": 1e-12, "max_iter": 50, "error_on_fail": False}
+        newton: dict[str, Any] = {"abstol": ORBIT_TOL, "max_iter": 50, "error_on_fail": False}
         newton.update(options or {})
         return ca.rootfinder(name, "newton", residual(), newton)
     raise ValueError(f"solver = {kind!r}: allowed values are 'ipopt' and 'newton'")
@@ -184,7 +189,7 @@ class OrbitProblem:
         K = self.elements
         return np.concatenate([r_col.reshape(K, -1), e], axis=1).ravel()
 
-    def newton(self, w0, pvec, *, abstol: float = 1e-12, max_iter: int = 50):
+    def newton(self, w0, pvec, *, abstol: float = ORBIT_TOL, max_iter: int = 50):
         """Newton's method on the collocation system, condensed over the elements.
 
         Every iteration evaluates the residual and takes the Newton step

@@ -38,9 +38,13 @@ def _sweep_branch(
     prob = orbit_problem(
         model, int(mesh["elements"]), CollocationScheme(int(mesh["degree"]), mesh["scheme"])
     )
-    m = Waveforms.of(model)
+    return _frame(_branch_rows(Waveforms.of(model), prob, omegas, mesh["solver"], first), "omega")
+
+
+def _branch_rows(m: Waveforms, prob, omegas: list[float], solver: str, first: _Solution):
+    """Rows of the frequency branch of ``m`` from its first solution (serial or executor)."""
     orbit = _make_orbit(m, prob, first, "collocation", False, 8)
-    return _frame(_grid_rows(m, prob, "omega", omegas, mesh["solver"], orbit, None), "omega")
+    return _grid_rows(m, prob, "omega", omegas, solver, orbit, None)
 
 
 def _first_solutions(base: Waveforms, prob, a: list[float], omega0: float, solver: str):
@@ -138,8 +142,7 @@ def sweep(
         rows: list[dict] = []
         for ai, sol in zip(a, firsts, strict=True):
             m = Waveforms(base.equations, base.params.replace(a=ai, omega=omega[0]), base.kind)
-            first = _make_orbit(m, prob, sol, "collocation", False, 8)
-            rows += _grid_rows(m, prob, "omega", omega, solver, first, None)
+            rows += _branch_rows(m, prob, omega, solver, sol)
             if progress is not None:
                 progress.update(len(omega))
         frames.append(_frame(rows, "omega"))
