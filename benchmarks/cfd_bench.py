@@ -69,21 +69,30 @@ def ib_table(steps: int, rounds: int, threads: list[int], grids) -> dict:
             rows.append(r)
     be.set_threads(None)
     load_after = os.getloadavg()
-    hdr = ("| cells | backend | threads | clock | step without fin ms | step with fin ms |"
-           " ns/cell-step with fin | IB ms | with/without |")
+    hdr = (
+        "| cells | backend | threads | clock | step without fin ms | step with fin ms |"
+        " ns/cell-step with fin | IB ms | with/without |"
+    )
     print(hdr)
     print("|" + "---|" * (hdr.count("|") - 1))
     for r in rows:
         for clock in ("cpu", "wall"):
             t = r[clock]
-            print(f"| {r['cells']:.2e} | {r['backend']} | {r['threads'] or ''} | {clock} | "
-                  f"{1e3 * t['step_without_body']:.1f} | {1e3 * t['step_with_body']:.1f} | "
-                  f"{1e9 * t['step_with_body'] / r['cells']:.0f} | {1e3 * t['ib']:.2f} | "
-                  f"{t['step_with_body'] / t['step_without_body']:.2f} |")
+            print(
+                f"| {r['cells']:.2e} | {r['backend']} | {r['threads'] or ''} | {clock} | "
+                f"{1e3 * t['step_without_body']:.1f} | {1e3 * t['step_with_body']:.1f} | "
+                f"{1e9 * t['step_with_body'] / r['cells']:.0f} | {1e3 * t['ib']:.2f} | "
+                f"{t['step_with_body'] / t['step_without_body']:.2f} |"
+            )
     print(f"load average (1, 5, 15 min) before {load_before}, after {load_after}")
-    return {"rows": rows, "steps": steps, "rounds": rounds,
-            "loadavg_before": list(load_before), "loadavg_after": list(load_after),
-            "cpu_count": os.cpu_count()}
+    return {
+        "rows": rows,
+        "steps": steps,
+        "rounds": rounds,
+        "loadavg_before": list(load_before),
+        "loadavg_after": list(load_after),
+        "cpu_count": os.cpu_count(),
+    }
 
 
 def main() -> None:
@@ -91,8 +100,13 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="only the 1e5-cell grids")
     ap.add_argument("--steps", type=int, default=5)
     ap.add_argument("--rounds", type=int, default=5)
-    ap.add_argument("--threads", type=int, nargs="+", default=[1],
-                    help="thread counts of the numba backend to run")
+    ap.add_argument(
+        "--threads",
+        type=int,
+        nargs="+",
+        default=[1],
+        help="thread counts of the numba backend to run",
+    )
     ap.add_argument("--baseline", action="store_true", help="also the spsolve baseline")
     ap.add_argument("--json", help="also write the results to this JSON file")
     ap.add_argument("--no-ib", action="store_true", help="skip the moving-fin rows")
@@ -102,30 +116,42 @@ def main() -> None:
     grids = GRIDS[:1] if args.quick else GRIDS
     first = first_call_seconds() if be.numba_available() else None
     if first is not None:
-        print(f"first numba step of the process (96 x 64 cells, kernels compiled or loaded "
-              f"from the cache): {first:.2f} s")
+        print(
+            f"first numba step of the process (96 x 64 cells, kernels compiled or loaded "
+            f"from the cache): {first:.2f} s"
+        )
     if not args.ib_only:
         bw = memory_bandwidth()
         bound_ns = MIN_BYTES_PER_CELL_STEP / bw * 1e9
-        print(f"copy bandwidth: {bw / 1e9:.1f} GB/s -> bandwidth bound "
-              f"{bound_ns:.1f} ns per cell-step ({MIN_BYTES_PER_CELL_STEP} B/cell)")
+        print(
+            f"copy bandwidth: {bw / 1e9:.1f} GB/s -> bandwidth bound "
+            f"{bound_ns:.1f} ns per cell-step ({MIN_BYTES_PER_CELL_STEP} B/cell)"
+        )
         load_before = os.getloadavg()
         rows = []
         for nx, ny in grids:
             for stretched in (False, True):
                 for name, n in variants(args.threads):
                     be.set_threads(n or 1)
-                    r = bench_step(nx, ny, stretched=stretched, steps=args.steps,
-                                   rounds=args.rounds, backend=name,
-                                   baseline=args.baseline and name == "numpy"
-                                   and nx * ny <= 500_000, baseline_steps=1)
+                    r = bench_step(
+                        nx,
+                        ny,
+                        stretched=stretched,
+                        steps=args.steps,
+                        rounds=args.rounds,
+                        backend=name,
+                        baseline=args.baseline and name == "numpy" and nx * ny <= 500_000,
+                        baseline_steps=1,
+                    )
                     r["threads"], r["bandwidth_bound_ns"] = n, bound_ns
                     rows.append(r)
         be.set_threads(None)
         load_after = os.getloadavg()
-        hdr = ("| cells | y | backend | threads | Poisson | conv+diff ms | Poisson ms | rest ms |"
-               " step CPU ms | step wall ms | ns/cell-step | Mcell-upd/s | B/cell |"
-               " x bw bound | speed-up |")
+        hdr = (
+            "| cells | y | backend | threads | Poisson | conv+diff ms | Poisson ms | rest ms |"
+            " step CPU ms | step wall ms | ns/cell-step | Mcell-upd/s | B/cell |"
+            " x bw bound | speed-up |"
+        )
         print(hdr)
         print("|" + "---|" * (hdr.count("|") - 1))
         ref = {}
@@ -133,26 +159,41 @@ def main() -> None:
             key = (r["cells"], r["stretched_y"])
             if r["backend"] == "numpy":
                 ref[key] = r["total"]
-            print(f"| {r['cells']:.2e} | {'stretched' if r['stretched_y'] else 'uniform'} | "
-                  f"{r['backend']} | {r['threads'] or ''} | {r['pressure_solver']} | "
-                  f"{1e3 * r['convection_diffusion']:.1f} | {1e3 * r['poisson']:.1f} | "
-                  f"{1e3 * r['rest']:.1f} | {1e3 * r['total']:.1f} | {1e3 * r['wall']:.1f} | "
-                  f"{r['ns_per_cell_step']:.0f} | {r['cell_updates_per_s'] / 1e6:.2f} | "
-                  f"{r['peak_bytes_per_cell']:.0f} | {r['ns_per_cell_step'] / bound_ns:.1f} | "
-                  f"{ref[key] / r['total']:.2f} |")
+            print(
+                f"| {r['cells']:.2e} | {'stretched' if r['stretched_y'] else 'uniform'} | "
+                f"{r['backend']} | {r['threads'] or ''} | {r['pressure_solver']} | "
+                f"{1e3 * r['convection_diffusion']:.1f} | {1e3 * r['poisson']:.1f} | "
+                f"{1e3 * r['rest']:.1f} | {1e3 * r['total']:.1f} | {1e3 * r['wall']:.1f} | "
+                f"{r['ns_per_cell_step']:.0f} | {r['cell_updates_per_s'] / 1e6:.2f} | "
+                f"{r['peak_bytes_per_cell']:.0f} | {r['ns_per_cell_step'] / bound_ns:.1f} | "
+                f"{ref[key] / r['total']:.2f} |"
+            )
             if "baseline" in r:
-                print(f"|   | spsolve baseline | | | | | | | {1e3 * r['baseline']['total']:.0f} |"
-                      f" | | | | | {r['speedup']:.0f} x slower |")
-        print(f"load average (1, 5, 15 min) before {load_before}, after {load_after}; "
-              f"{os.cpu_count()} CPUs")
+                print(
+                    f"|   | spsolve baseline | | | | | | | {1e3 * r['baseline']['total']:.0f} |"
+                    f" | | | | | {r['speedup']:.0f} x slower |"
+                )
+        print(
+            f"load average (1, 5, 15 min) before {load_before}, after {load_after}; "
+            f"{os.cpu_count()} CPUs"
+        )
         if args.json:
             with open(args.json, "w") as f:
-                json.dump({"bandwidth_bytes_per_s": bw, "rows": rows, "first_numba_step_s": first,
-                           "loadavg_before": load_before, "loadavg_after": load_after},
-                          f, indent=2)
+                json.dump(
+                    {
+                        "bandwidth_bytes_per_s": bw,
+                        "rows": rows,
+                        "first_numba_step_s": first,
+                        "loadavg_before": load_before,
+                        "loadavg_after": load_after,
+                    },
+                    f,
+                    indent=2,
+                )
     if not args.no_ib:
-        res = ib_table(args.steps, args.rounds, args.threads, IB_GRIDS[:1] if args.quick
-                       else IB_GRIDS)
+        res = ib_table(
+            args.steps, args.rounds, args.threads, IB_GRIDS[:1] if args.quick else IB_GRIDS
+        )
         if args.ib_json:
             with open(args.ib_json, "w") as f:
                 json.dump(res, f, indent=2)

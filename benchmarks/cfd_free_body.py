@@ -65,14 +65,14 @@ def box_grid(per_d: int, half: float = 6.0, fine: float = 1.0) -> Grid:
 
 def _flow(per_d, body_shape, motion, dt, coupling=None, interior="fields", width=1.0):
     sv = Solver(box_grid(per_d), BoundaryConditions("slip", "slip", "slip", "slip"), 1e-4, dt=dt)
-    fl = ImmersedFlow(sv, [Body(body_shape, motion, name="b")], coupling=coupling,
-                      interior=interior, width=width)
+    fl = ImmersedFlow(
+        sv, [Body(body_shape, motion, name="b")], coupling=coupling, interior=interior, width=width
+    )
     s = sv.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
     return fl, s
 
 
-def free_cylinder(ratio, coupling, *, per_d=16, dt=0.01, steps=200, interior="fields",
-                  width=1.0):
+def free_cylinder(ratio, coupling, *, per_d=16, dt=0.01, steps=200, interior="fields", width=1.0):
     """Accelerations ``a_k / (F/(m + rho pi R^2))``, iterations per step, and whether it failed."""
     m = ratio * MA
     mot = FreeMotion(mass=m, free=("x",), external_force=(1.0, 0.0))
@@ -109,13 +109,23 @@ def stability_table(ratios, steps=200):
         row = {"density_ratio": ratio}
         for name, (cp, interior) in SCHEMES.items():
             acc, its, failed = free_cylinder(ratio, cp, steps=steps, interior=interior)
-            row[name] = {"stable": failed is None, "failure": failed,
-                         "steps_done": len(acc),
-                         "iterations_mean": float(np.mean(its)) if its else None,
-                         "iterations_max": int(max(its)) if its else None}
+            row[name] = {
+                "stable": failed is None,
+                "failure": failed,
+                "steps_done": len(acc),
+                "iterations_mean": float(np.mean(its)) if its else None,
+                "iterations_max": int(max(its)) if its else None,
+            }
         rows.append(row)
-        print(ratio, {k: (v["stable"], v["iterations_mean"]) for k, v in row.items()
-                      if k != "density_ratio"}, flush=True)
+        print(
+            ratio,
+            {
+                k: (v["stable"], v["iterations_mean"])
+                for k, v in row.items()
+                if k != "density_ratio"
+            },
+            flush=True,
+        )
     return rows
 
 
@@ -144,12 +154,22 @@ def main() -> None:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    res: dict = {"setup": {"domain": [-6, 6, -6, 6], "fine_box": [-1, 1, -1, 1],
-                           "walls": "free-slip", "nu": 1e-4, "R": R, "force": 1.0}}
-    ratios = [0.05, 0.2, 0.5, 1.0, 2.0] if args.quick else \
-        [0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.7, 1.0, 1.2, 1.5, 2.0, 4.0]
-    res["stability"] = {"per_d": 16, "dt": 0.01, "steps": 200,
-                        "rows": stability_table(ratios)}
+    res: dict = {
+        "setup": {
+            "domain": [-6, 6, -6, 6],
+            "fine_box": [-1, 1, -1, 1],
+            "walls": "free-slip",
+            "nu": 1e-4,
+            "R": R,
+            "force": 1.0,
+        }
+    }
+    ratios = (
+        [0.05, 0.2, 0.5, 1.0, 2.0]
+        if args.quick
+        else [0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.7, 1.0, 1.2, 1.5, 2.0, 4.0]
+    )
+    res["stability"] = {"per_d": 16, "dt": 0.01, "steps": 200, "rows": stability_table(ratios)}
 
     # discrete added mass of a cylinder and a plate (chord c = length + thickness)
     res["added_mass"] = []
@@ -162,9 +182,14 @@ def main() -> None:
             cyl = prescribed_added_mass(Circle(R), per_d, width) / MA
             pn = prescribed_added_mass(plate, per_d, width, axis=1) / (math.pi * chord**2 / 4)
             pr = prescribed_added_mass(plate, per_d, width, rotate=True) / ja
-            row = {"per_d": per_d, "width": width,
-                   "cylinder_step10": float(cyl[9]), "cylinder_step40": float(cyl[39]),
-                   "plate_normal_step40": float(pn[39]), "plate_rotation_step40": float(pr[39])}
+            row = {
+                "per_d": per_d,
+                "width": width,
+                "cylinder_step10": float(cyl[9]),
+                "cylinder_step40": float(cyl[39]),
+                "plate_normal_step40": float(pn[39]),
+                "plate_rotation_step40": float(pr[39]),
+            }
             res["added_mass"].append(row)
             print(row, flush=True)
 
@@ -194,10 +219,15 @@ def main() -> None:
     x = [r["density_ratio"] for r in rows]
     for k, name in enumerate(SCHEMES):
         st = [r[name]["stable"] for r in rows]
-        ax2.scatter([xi for xi, s in zip(x, st, strict=True) if s], [k] * sum(st),
-                    marker="o", color="C2")
-        ax2.scatter([xi for xi, s in zip(x, st, strict=True) if not s],
-                    [k] * (len(st) - sum(st)), marker="x", color="C3")
+        ax2.scatter(
+            [xi for xi, s in zip(x, st, strict=True) if s], [k] * sum(st), marker="o", color="C2"
+        )
+        ax2.scatter(
+            [xi for xi, s in zip(x, st, strict=True) if not s],
+            [k] * (len(st) - sum(st)),
+            marker="x",
+            color="C3",
+        )
     ax2.set_xscale("log")
     ax2.set_yticks(range(len(SCHEMES)), list(SCHEMES), fontsize=7)
     ax2.set_xlabel("density ratio m / (rho pi R^2)")

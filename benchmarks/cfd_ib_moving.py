@@ -58,18 +58,34 @@ def galilean(out: Path, quick: bool) -> dict:
         r["wall_s"] = time.perf_counter() - t0
         t = np.array(r["t"])
         avg_t = vm.cell_average(np.array(r["cd_towed"]), per_d, r["dt"])
-        line, = ax.plot(t, r["cd_fixed"], lw=1.2, label=f"fixed, {per_d}/D")
+        (line,) = ax.plot(t, r["cd_fixed"], lw=1.2, label=f"fixed, {per_d}/D")
         ax.plot(t, r["cd_towed"], lw=0.5, color=line.get_color(), alpha=0.6)
-        ax.plot(t, avg_t, "--", lw=1.2, color=line.get_color(),
-                label=f"towed, {per_d}/D (thin: per step; dashed: cell average)")
+        ax.plot(
+            t,
+            avg_t,
+            "--",
+            lw=1.2,
+            color=line.get_color(),
+            label=f"towed, {per_d}/D (thin: per step; dashed: cell average)",
+        )
         if per_d == levels[0]:
-            ax.plot(t, r["cd_towed_reported"], ":", color="0.4", lw=1.0,
-                    label=f"towed, {per_d}/D, field-form interior load")
-        res[str(per_d)] = _thin(r, ("t", "cd_fixed", "cd_towed", "cd_towed_cv",
-                                    "cd_towed_reported"), 4)
-        print(f"galilean {per_d}/D: max diff {r['max_diff']:.4f}, averaged "
-              f"{r['max_diff_averaged']:.4f}, refinement {r.get('max_diff_refinement')}, "
-              f"{r['wall_s']:.0f} s", flush=True)
+            ax.plot(
+                t,
+                r["cd_towed_reported"],
+                ":",
+                color="0.4",
+                lw=1.0,
+                label=f"towed, {per_d}/D, field-form interior load",
+            )
+        res[str(per_d)] = _thin(
+            r, ("t", "cd_fixed", "cd_towed", "cd_towed_cv", "cd_towed_reported"), 4
+        )
+        print(
+            f"galilean {per_d}/D: max diff {r['max_diff']:.4f}, averaged "
+            f"{r['max_diff_averaged']:.4f}, refinement {r.get('max_diff_refinement')}, "
+            f"{r['wall_s']:.0f} s",
+            flush=True,
+        )
     ax.set_xlim(0, t_end)
     ax.set_ylim(1.2, 2.2)
     ax.set_xlabel("t U / D")
@@ -92,17 +108,22 @@ def dutsch(out: Path, quick: bool) -> dict:
         r = vm.oscillating_cylinder(per_d, periods, control_volume=True)
         r["wall_s"] = time.perf_counter() - t0
         n = r["steps_per_period"]
-        t = np.array(r["t"])[-(n + 1):]
+        t = np.array(r["t"])[-(n + 1) :]
         phase = (t - t[0]) / r["kc"]
-        fx = np.array(r["fx"])[-(n + 1):]
+        fx = np.array(r["fx"])[-(n + 1) :]
         ax1.plot(phase, 2 * fx, lw=1.0, label=f"{per_d}/D")
         res[str(per_d)] = _thin(r, (), 1)
-        res[str(per_d)]["last_period"] = {"phase": phase[::4].round(5).tolist(),
-                                          "cx": (2 * fx[::4]).round(5).tolist()}
-        print(f"dutsch {per_d}/D: cd {r['cd_last']:.4f} ci {r['ci_last']:.4f} "
-              f"cv {r['cd_cv']:.4f} {r['ci_cv']:.4f} cvdiff {r['cv_diff']:.4f} "
-              f"rep {r['cd_reported']:.4f} {r['ci_reported']:.4f} rms {r['morison_rms']:.3f} "
-              f"{r['wall_s']:.0f} s", flush=True)
+        res[str(per_d)]["last_period"] = {
+            "phase": phase[::4].round(5).tolist(),
+            "cx": (2 * fx[::4]).round(5).tolist(),
+        }
+        print(
+            f"dutsch {per_d}/D: cd {r['cd_last']:.4f} ci {r['ci_last']:.4f} "
+            f"cv {r['cd_cv']:.4f} {r['ci_cv']:.4f} cvdiff {r['cv_diff']:.4f} "
+            f"rep {r['cd_reported']:.4f} {r['ci_reported']:.4f} rms {r['morison_rms']:.3f} "
+            f"{r['wall_s']:.0f} s",
+            flush=True,
+        )
     omega = 2 * np.pi / 5.0
     ph = np.linspace(0, 1, 400)
     tt = ph * 5.0 + (periods - 1) * 5.0
@@ -134,13 +155,22 @@ def accel(out: Path, quick: bool) -> dict:
     fig, ax = plt.subplots(figsize=(7, 4))
     for per_d in levels:
         r = vm.accelerating_cylinder(per_d)
-        line, = ax.plot(r["t"], r["fx_ib"], lw=1.0, label=f"forcing (Uhlmann), {per_d}/D")
-        ax.plot(r["t"], r["fx_cv"], "--", lw=1.0, color=line.get_color(),
-                label=f"control volume, {per_d}/D")
+        (line,) = ax.plot(r["t"], r["fx_ib"], lw=1.0, label=f"forcing (Uhlmann), {per_d}/D")
+        ax.plot(
+            r["t"],
+            r["fx_cv"],
+            "--",
+            lw=1.0,
+            color=line.get_color(),
+            label=f"control volume, {per_d}/D",
+        )
         res[str(per_d)] = _thin(r, ("t", "fx_ib", "fx_cv"), 2)
-        print(f"accel {per_d}/D: diff accel {r['max_diff_accel']:.4f} steady "
-              f"{r['max_diff_steady']:.4f} startup {r['max_diff_startup']:.4f} jump "
-              f"{r['jump_over_added_ib']:.3f} {r['jump_over_added_cv']:.3f}", flush=True)
+        print(
+            f"accel {per_d}/D: diff accel {r['max_diff_accel']:.4f} steady "
+            f"{r['max_diff_steady']:.4f} startup {r['max_diff_startup']:.4f} jump "
+            f"{r['jump_over_added_ib']:.3f} {r['jump_over_added_cv']:.3f}",
+            flush=True,
+        )
     ax.axhline(np.pi / 4, color="k", ls=":", label="added mass, rho (pi D^2/4) a")
     ax.set_ylim(0, 2.5)
     ax.set_xlabel("t")
@@ -167,9 +197,12 @@ def pitching(out: Path, quick: bool) -> dict:
         axs[0].plot(r["t"], r["moment"], lw=0.7, label=lab)
         axs[1].plot(r["t"], r["p_max"], lw=0.7, label=lab)
         res[f"{name}_{per_c}"] = _thin(r, (), 1)
-        print(f"pitching {lab}: moment change {np.max(r['moment_change']):.4f} p_max change "
-              f"{np.max(r['p_max_change']):.4f} inertia {r['moment_inertia']:.5f} "
-              f"{r['wall_s']:.0f} s", flush=True)
+        print(
+            f"pitching {lab}: moment change {np.max(r['moment_change']):.4f} p_max change "
+            f"{np.max(r['p_max_change']):.4f} inertia {r['moment_inertia']:.5f} "
+            f"{r['wall_s']:.0f} s",
+            flush=True,
+        )
     axs[0].set_ylim(-0.4, 0.4)
     axs[0].set_ylabel("M about pivot")
     axs[1].set_ylim(0, 5)
@@ -185,8 +218,9 @@ def pitching(out: Path, quick: bool) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "docs" / "cfd"
-                                         / "_static"))
+    ap.add_argument(
+        "--out", default=str(Path(__file__).resolve().parents[1] / "docs" / "cfd" / "_static")
+    )
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--only", choices=PARTS)
     args = ap.parse_args()
@@ -194,8 +228,12 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
     path = out / "moving_verification.json"
     data: dict = json.loads(path.read_text()) if args.only and path.exists() else {}
-    for part, fn in (("galilean", galilean), ("dutsch", dutsch), ("accel", accel),
-                     ("pitching", pitching)):
+    for part, fn in (
+        ("galilean", galilean),
+        ("dutsch", dutsch),
+        ("accel", accel),
+        ("pitching", pitching),
+    ):
         if args.only in (None, part):
             data[part] = fn(out, args.quick)
             path.write_text(json.dumps(data, indent=1))

@@ -93,8 +93,17 @@ def _clean(r: dict) -> dict:
 
 # ---- parts -------------------------------------------------------------------------
 def part_tc() -> None:
-    out = {"set_up": {"r1": 0.5, "r2": 1.0, "ring_outer": 1.3, "box": [-1.5, 1.5],
-                      "omega": 1.0, "nu": 0.05, "t_end": 10.0}}
+    out = {
+        "set_up": {
+            "r1": 0.5,
+            "r2": 1.0,
+            "ring_outer": 1.3,
+            "box": [-1.5, 1.5],
+            "omega": 1.0,
+            "nu": 0.05,
+            "t_end": 10.0,
+        }
+    }
     ns = (32, 64, 128, 256)
     out["cfl"] = taylor_couette_convergence(ns, cfl=0.5)
     out["fourier_1"] = taylor_couette_convergence(ns, fourier=1.0)
@@ -102,8 +111,10 @@ def part_tc() -> None:
     out["dt_sweep_n64"] = [taylor_couette(64, fourier=f) for f in (0.0625, 0.125, 0.25, 0.5, 1.0)]
     prof = taylor_couette(64, return_profile=True)
     order = np.argsort(prof["r"])
-    out["profile_n64"] = {"r": prof["r"][order][::3].tolist(),
-                          "u_theta": prof["u_theta"][order][::3].tolist()}
+    out["profile_n64"] = {
+        "r": prof["r"][order][::3].tolist(),
+        "u_theta": prof["u_theta"][order][::3].tolist(),
+    }
     _merge("taylor_couette", out)
 
 
@@ -152,12 +163,14 @@ def part_dt() -> None:
     switch = np.nonzero(np.abs(np.diff(dt)) > 1e-9)[0] + 1  # step index where dt changes
     jumps = np.abs(cd[switch + 1] - cd[switch])
     late = t[switch + 1] > 30.0
-    out["re100_adaptive"] = {**_clean(r), "dt_levels": sorted({round(x, 6) for x in dt[-2000:]}),
-                             "switches_after_t30": int(late.sum()),
-                             "cd_jump_max": float(jumps[late].max()) if late.any() else 0.0,
-                             "cd_jump_median": float(np.median(jumps[late])) if late.any()
-                             else 0.0,
-                             "cd_step_change_median": float(np.median(np.abs(np.diff(cd[t > 30]))))}
+    out["re100_adaptive"] = {
+        **_clean(r),
+        "dt_levels": sorted({round(x, 6) for x in dt[-2000:]}),
+        "switches_after_t30": int(late.sum()),
+        "cd_jump_max": float(jumps[late].max()) if late.any() else 0.0,
+        "cd_jump_median": float(np.median(jumps[late])) if late.any() else 0.0,
+        "cd_step_change_median": float(np.median(np.abs(np.diff(cd[t > 30])))),
+    }
     _merge("dt", out)
 
 
@@ -170,8 +183,11 @@ def part_fo() -> None:
 
 def part_blockage() -> None:
     out = []
-    for re, dom in ((40.0, (-10.0, 30.0, -30.0, 30.0)), (40.0, (-20.0, 30.0, -60.0, 60.0)),
-                    (100.0, (-10.0, 30.0, -30.0, 30.0))):
+    for re, dom in (
+        (40.0, (-10.0, 30.0, -30.0, 30.0)),
+        (40.0, (-20.0, 30.0, -60.0, 60.0)),
+        (100.0, (-10.0, 30.0, -30.0, 30.0)),
+    ):
         out.append(_clean(run_cylinder(re, "coarse", domain=dom)))
         _merge("blockage", out)
 
@@ -181,9 +197,16 @@ def part_timing() -> None:
     # not count waiting for a core on a shared machine)
     load = _load_average()
     r = run_cylinder(100.0, "default", t_max=10.0)
-    _merge("timing", {**_clean(r), "load_before": load, "load_after": _load_average(),
-                      "wall_per_step_ms": 1e3 * r["wall_time_s"] / r["steps"],
-                      "cpu_per_step_ms": 1e3 * r["cpu_time_s"] / r["steps"]})
+    _merge(
+        "timing",
+        {
+            **_clean(r),
+            "load_before": load,
+            "load_after": _load_average(),
+            "wall_per_step_ms": 1e3 * r["wall_time_s"] / r["steps"],
+            "cpu_per_step_ms": 1e3 * r["cpu_time_s"] / r["steps"],
+        },
+    )
 
 
 def part_upstream() -> None:
@@ -191,9 +214,18 @@ def part_upstream() -> None:
     _merge("upstream", [_clean(r)])
 
 
-PARTS = {"tc": part_tc, "dt": part_dt, "fo": part_fo, "blockage": part_blockage,
-         "upstream": part_upstream, "re40": part_re40, "re100": part_re100,
-         "shift": part_shift, "cv": part_cv, "timing": part_timing}
+PARTS = {
+    "tc": part_tc,
+    "dt": part_dt,
+    "fo": part_fo,
+    "blockage": part_blockage,
+    "upstream": part_upstream,
+    "re40": part_re40,
+    "re100": part_re100,
+    "shift": part_shift,
+    "cv": part_cv,
+    "timing": part_timing,
+}
 
 
 # ---- figures -----------------------------------------------------------------------
@@ -209,13 +241,21 @@ def fig_tc(d: dict) -> None:
     a.set_ylabel(r"$u_\theta$")
     a.legend()
     a.set_title("azimuthal velocity, every cell centre in the gap")
-    for key, mark, lab in (("cfl", "o", "CFL 0.5"), ("fourier_1", "s", r"$\nu\Delta t/h^2 = 1$"),
-                           ("fourier_0.25", "^", r"$\nu\Delta t/h^2 = 0.25$")):
+    for key, mark, lab in (
+        ("cfl", "o", "CFL 0.5"),
+        ("fourier_1", "s", r"$\nu\Delta t/h^2 = 1$"),
+        ("fourier_0.25", "^", r"$\nu\Delta t/h^2 = 0.25$"),
+    ):
         runs = tc[key]["runs"]
         h = np.array([x["h"] for x in runs])
         b.loglog(h, [abs(x["torque_error"]) for x in runs], mark + "-", label=f"torque, {lab}")
-        b.loglog(h, [x["profile_rms_error"] for x in runs], mark + "--", mfc="none",
-                 label=f"profile RMS, {lab}")
+        b.loglog(
+            h,
+            [x["profile_rms_error"] for x in runs],
+            mark + "--",
+            mfc="none",
+            label=f"profile RMS, {lab}",
+        )
     h = np.array([x["h"] for x in tc["fourier_1"]["runs"]])
     b.loglog(h, 2.0 * h, "k:", label="slope 1")
     b.xaxis.set_minor_formatter(NullFormatter())
@@ -288,10 +328,20 @@ def fig_shift(d: dict) -> None:
     if "re40" in d:
         runs = {x["resolution"]: x for x in d["re40"]["runs"]}
         if "default" in runs:
-            a.axhline(runs["default"]["cd_mean"], color="k", ls="--", lw=0.8,
-                      label="default (24), unshifted")
-            b.axhline(runs["default"]["recirculation_length"], color="k", ls="--", lw=0.8,
-                      label="default (24), unshifted")
+            a.axhline(
+                runs["default"]["cd_mean"],
+                color="k",
+                ls="--",
+                lw=0.8,
+                label="default (24), unshifted",
+            )
+            b.axhline(
+                runs["default"]["recirculation_length"],
+                color="k",
+                ls="--",
+                lw=0.8,
+                label="default (24), unshifted",
+            )
     a.set_ylabel("$C_D$")
     b.set_ylabel("$L/D$")
     for ax in (a, b):
@@ -322,8 +372,13 @@ def fig_cv(d: dict) -> None:
     plt.close(fig)
 
 
-FIGURES = {"taylor_couette": fig_tc, "re40": fig_re40, "re100": fig_re100, "shift": fig_shift,
-           "cv": fig_cv}
+FIGURES = {
+    "taylor_couette": fig_tc,
+    "re40": fig_re40,
+    "re100": fig_re100,
+    "shift": fig_shift,
+    "cv": fig_cv,
+}
 
 
 def main() -> None:

@@ -44,8 +44,7 @@ import time
 
 import numpy as np
 
-STAGES = ("explicit", "ib", "helmholtz", "poisson", "rest", "time step", "coupling",
-          "diagnostics")
+STAGES = ("explicit", "ib", "helmholtz", "poisson", "rest", "time step", "coupling", "diagnostics")
 
 #: Estimated bytes per cell and step moved by each stage, per backend, and the
 #: least each stage must move (``"needed"``).  Counted from the code (8 bytes
@@ -75,12 +74,30 @@ STAGES = ("explicit", "ib", "helmholtz", "poisson", "rest", "time step", "coupli
 #:   40, numba 2 x 8, written in the explicit pass); needed: the forced faces
 #:   only (a few per cent of the cells, about 0).
 BYTES = {
-    "numpy": {"explicit": 1224, "ib": 176, "helmholtz": 352, "poisson": 240, "rest": 550,
-              "time step": 150},
-    "numba": {"explicit": 136, "ib": 80, "helmholtz": 192, "poisson": 128, "rest": 128,
-              "time step": 16},
-    "needed": {"explicit": 72, "ib": 0, "helmholtz": 32, "poisson": 16, "rest": 96,
-               "time step": 16},
+    "numpy": {
+        "explicit": 1224,
+        "ib": 176,
+        "helmholtz": 352,
+        "poisson": 240,
+        "rest": 550,
+        "time step": 150,
+    },
+    "numba": {
+        "explicit": 136,
+        "ib": 80,
+        "helmholtz": 192,
+        "poisson": 128,
+        "rest": 128,
+        "time step": 16,
+    },
+    "needed": {
+        "explicit": 72,
+        "ib": 0,
+        "helmholtz": 32,
+        "poisson": 16,
+        "rest": 96,
+        "time step": 16,
+    },
 }
 
 
@@ -159,23 +176,39 @@ def profile(case: str, backend: str, steps: int, rounds: int, warm: int = 3) -> 
         total = (_clock() - c0) / steps
         if best is None or total[1] < best["total"][1]:
             tm = solver.timers
-            st = {k: np.array([getattr(tm, k), tm.cpu[k]]) / steps
-                  for k in ("explicit", "body", "helmholtz", "poisson", "rest")}
+            st = {
+                k: np.array([getattr(tm, k), tm.cpu[k]]) / steps
+                for k in ("explicit", "body", "helmholtz", "poisson", "rest")
+            }
             best = {"total": total, "solver": st, **{k: v / steps for k, v in acc.items()}}
     t = best["total"]
     sv = best["solver"]
-    out = {"ib": sv["body"] + best["loads"], "explicit": sv["explicit"],
-           "helmholtz": sv["helmholtz"], "poisson": sv["poisson"], "rest": sv["rest"],
-           "time step": best["time step"], "diagnostics": best["diagnostics"]}
+    out = {
+        "ib": sv["body"] + best["loads"],
+        "explicit": sv["explicit"],
+        "helmholtz": sv["helmholtz"],
+        "poisson": sv["poisson"],
+        "rest": sv["rest"],
+        "time step": best["time step"],
+        "diagnostics": best["diagnostics"],
+    }
     step_only = t - best["diagnostics"]
     out["coupling"] = step_only - sum(v for k, v in out.items() if k != "diagnostics")
     n = solver.grid.ncells
-    return {"case": case, "backend": backend, "cells": n, "steps": steps, "rounds": rounds,
-            "first_step_s": first.tolist(), "dt": s.dt_prev,
-            "stages_ms": {k: (1e3 * out[k]).tolist() for k in STAGES},
-            "step_ms": (1e3 * step_only).tolist(), "total_ms": (1e3 * t).tolist(),
-            "ns_per_cell_step": (1e9 * step_only / n).tolist(),
-            "threads": be.get_threads()}
+    return {
+        "case": case,
+        "backend": backend,
+        "cells": n,
+        "steps": steps,
+        "rounds": rounds,
+        "first_step_s": first.tolist(),
+        "dt": s.dt_prev,
+        "stages_ms": {k: (1e3 * out[k]).tolist() for k in STAGES},
+        "step_ms": (1e3 * step_only).tolist(),
+        "total_ms": (1e3 * t).tolist(),
+        "ns_per_cell_step": (1e9 * step_only / n).tolist(),
+        "threads": be.get_threads(),
+    }
 
 
 def profile_run(resolution: str, backend: str, steps: int) -> dict:
@@ -194,8 +227,12 @@ def profile_run(resolution: str, backend: str, steps: int) -> dict:
         c0 = _clock()
         run_case("case4_t10_a02_re3", f"{tmp}/run", max_steps=steps, **opts)
         total = (_clock() - c0) / steps
-    return {"case": f"run:{resolution}", "backend": backend, "steps": steps,
-            "run_ms_per_step": (1e3 * total).tolist()}
+    return {
+        "case": f"run:{resolution}",
+        "backend": backend,
+        "steps": steps,
+        "run_ms_per_step": (1e3 * total).tolist(),
+    }
 
 
 def print_table(rows: list[dict]) -> None:
@@ -206,46 +243,83 @@ def print_table(rows: list[dict]) -> None:
     for r in rows:
         st = r["stages_ms"]
         cells = " | ".join(f"{st[k][1]:.2f} ({st[k][0]:.2f})" for k in STAGES)
-        print(f"| {r['case']} | {r['backend']} | {r['cells']} | {cells} | "
-              f"{r['step_ms'][1]:.1f} ({r['step_ms'][0]:.1f}) | "
-              f"{r['ns_per_cell_step'][1]:.0f} ({r['ns_per_cell_step'][0]:.0f}) |")
+        print(
+            f"| {r['case']} | {r['backend']} | {r['cells']} | {cells} | "
+            f"{r['step_ms'][1]:.1f} ({r['step_ms'][0]:.1f}) | "
+            f"{r['ns_per_cell_step'][1]:.0f} ({r['ns_per_cell_step'][0]:.0f}) |"
+        )
     print("\nbytes per cell and step (estimated from the array passes; see BYTES)")
     keys = [k for k in STAGES if k in BYTES["numpy"]]
     print("| backend | " + " | ".join(keys) + " | sum |")
     print("|" + "---|" * (len(keys) + 2))
     for b in ("numpy", "numba", "needed"):
-        print(f"| {b} | " + " | ".join(str(BYTES[b][k]) for k in keys)
-              + f" | {sum(BYTES[b][k] for k in keys)} |")
+        print(
+            f"| {b} | "
+            + " | ".join(str(BYTES[b][k]) for k in keys)
+            + f" | {sum(BYTES[b][k] for k in keys)} |"
+        )
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", nargs="+", default=[
-        "slotcar:coarse", "slotcar:medium", "bench:400x250:u", "bench:400x250:s",
-        "bench:640x625:u", "bench:640x625:s", "fin:640x625"])
+    ap.add_argument(
+        "--cases",
+        nargs="+",
+        default=[
+            "slotcar:coarse",
+            "slotcar:medium",
+            "bench:400x250:u",
+            "bench:400x250:s",
+            "bench:640x625:u",
+            "bench:640x625:s",
+            "fin:640x625",
+        ],
+    )
     ap.add_argument("--backend", nargs="+", default=["numpy"], choices=["numpy", "numba"])
     ap.add_argument("--steps", type=int, default=5)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--json", help="also write the results to this JSON file")
-    ap.add_argument("--run-steps", type=int, default=0,
-                    help="also time whole slot-car runs of this many steps (run:<resolution>) "
-                         "for the slotcar cases")
+    ap.add_argument(
+        "--run-steps",
+        type=int,
+        default=0,
+        help="also time whole slot-car runs of this many steps (run:<resolution>) "
+        "for the slotcar cases",
+    )
     args = ap.parse_args(argv)
     load0 = os.getloadavg()
     rows = [profile(c, b, args.steps, args.rounds) for c in args.cases for b in args.backend]
-    runs = [profile_run(c.partition(":")[2], b, args.run_steps) for c in args.cases
-            for b in args.backend if args.run_steps and c.startswith("slotcar:")]
+    runs = [
+        profile_run(c.partition(":")[2], b, args.run_steps)
+        for c in args.cases
+        for b in args.backend
+        if args.run_steps and c.startswith("slotcar:")
+    ]
     load1 = os.getloadavg()
     print_table(rows)
     for r in runs:
-        print(f"whole run, {r['case']}, {r['backend']}: {r['run_ms_per_step'][1]:.2f} ms CPU "
-              f"({r['run_ms_per_step'][0]:.2f} wall) per step over {r['steps']} steps")
-    print(f"\nms per step on the CPU clock (wall clock in brackets); load average (1, 5, 15 min) "
-          f"before {load0}, after {load1}; {os.cpu_count()} CPUs")
+        print(
+            f"whole run, {r['case']}, {r['backend']}: {r['run_ms_per_step'][1]:.2f} ms CPU "
+            f"({r['run_ms_per_step'][0]:.2f} wall) per step over {r['steps']} steps"
+        )
+    print(
+        f"\nms per step on the CPU clock (wall clock in brackets); load average (1, 5, 15 min) "
+        f"before {load0}, after {load1}; {os.cpu_count()} CPUs"
+    )
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"rows": rows, "runs": runs, "bytes": BYTES, "loadavg_before": load0,
-                       "loadavg_after": load1, "cpu_count": os.cpu_count()}, f, indent=2)
+            json.dump(
+                {
+                    "rows": rows,
+                    "runs": runs,
+                    "bytes": BYTES,
+                    "loadavg_before": load0,
+                    "loadavg_after": load1,
+                    "cpu_count": os.cpu_count(),
+                },
+                f,
+                indent=2,
+            )
     return 0
 
 

@@ -51,13 +51,20 @@ def measure(resolution: str, steps: int, warm: int) -> dict:
     dt_mean = (s.t - t_start) / steps
     steps_per_period = case.period / dt_mean
     ib_time = sum(v for k, v in ib.timers.items() if k != "calls")
-    return {"resolution": resolution, "cells": case.solver.grid.ncells,
-            "d_min": case.solver.grid.min_spacing, "setup_s": setup,
-            "s_per_step": per_step, "cpu_s_per_step": cpu / steps,
-            "ns_per_cell_step": 1e9 * per_step / case.solver.grid.ncells,
-            "ib_fraction": ib_time / wall, "dt": dt_mean, "steps_per_period": steps_per_period,
-            "s_per_period": per_step * steps_per_period,
-            "peak_rss_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+    return {
+        "resolution": resolution,
+        "cells": case.solver.grid.ncells,
+        "d_min": case.solver.grid.min_spacing,
+        "setup_s": setup,
+        "s_per_step": per_step,
+        "cpu_s_per_step": cpu / steps,
+        "ns_per_cell_step": 1e9 * per_step / case.solver.grid.ncells,
+        "ib_fraction": ib_time / wall,
+        "dt": dt_mean,
+        "steps_per_period": steps_per_period,
+        "s_per_period": per_step * steps_per_period,
+        "peak_rss_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+    }
 
 
 def main(argv=None) -> int:
@@ -66,9 +73,13 @@ def main(argv=None) -> int:
     ap.add_argument("--resolutions", nargs="+", default=["coarse", "medium", "R1"])
     ap.add_argument("--steps", type=int, default=40, help="timed steps per resolution")
     ap.add_argument("--warm", type=int, default=5, help="untimed steps first")
-    ap.add_argument("--periods", type=float, default=None,
-                    help="periods to steady swimming for the projection (default: from the "
-                         "committed coarse Table 2 summary, else 100)")
+    ap.add_argument(
+        "--periods",
+        type=float,
+        default=None,
+        help="periods to steady swimming for the projection (default: from the "
+        "committed coarse Table 2 summary, else 100)",
+    )
     ap.add_argument("--out", type=Path, default=OUT, help="JSON file to write")
     ap.add_argument("--one", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -85,21 +96,47 @@ def main(argv=None) -> int:
     periods = periods or 100.0
     rows = []
     for res in args.resolutions:
-        out = subprocess.run([sys.executable, __file__, "--one", res, "--steps", str(args.steps),
-                              "--warm", str(args.warm)], capture_output=True, text=True,
-                             check=True, env={**os.environ, "OMP_NUM_THREADS": "1"})
+        out = subprocess.run(
+            [
+                sys.executable,
+                __file__,
+                "--one",
+                res,
+                "--steps",
+                str(args.steps),
+                "--warm",
+                str(args.warm),
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+            env={**os.environ, "OMP_NUM_THREADS": "1"},
+        )
         row = json.loads(out.stdout.strip().splitlines()[-1])
         row["projected_case_h"] = row["s_per_period"] * periods / 3600
         rows.append(row)
-        print(f"{res:>7}: {row['cells']:>8} cells, {row['s_per_step'] * 1e3:8.1f} ms/step, "
-              f"{row['steps_per_period']:7.0f} steps/T, {row['s_per_period']:8.1f} s/T, "
-              f"{row['peak_rss_MiB']:7.0f} MiB, IB {100 * row['ib_fraction']:4.1f} %, "
-              f"full case {row['projected_case_h']:6.2f} h", flush=True)
+        print(
+            f"{res:>7}: {row['cells']:>8} cells, {row['s_per_step'] * 1e3:8.1f} ms/step, "
+            f"{row['steps_per_period']:7.0f} steps/T, {row['s_per_period']:8.1f} s/T, "
+            f"{row['peak_rss_MiB']:7.0f} MiB, IB {100 * row['ib_fraction']:4.1f} %, "
+            f"full case {row['projected_case_h']:6.2f} h",
+            flush=True,
+        )
     load = os.getloadavg()
     from nhswim.cfd.backend import get_backend
 
-    args.out.write_text(json.dumps({"periods_to_steady": periods, "load_average": load,
-                                    "backend": get_backend(), "runs": rows}, indent=2) + "\n")
+    args.out.write_text(
+        json.dumps(
+            {
+                "periods_to_steady": periods,
+                "load_average": load,
+                "backend": get_backend(),
+                "runs": rows,
+            },
+            indent=2,
+        )
+        + "\n"
+    )
     print(f"wrote {args.out}")
     return 0
 

@@ -40,15 +40,34 @@ def problems(name: str):
         case, s = build_slotcar(slotcar_config("case4_t10_a02_re3", resolution=name))
         sv, dt = case.solver, case.choose_dt(s)
     shift = -2.0 / (sv.nu * dt)
-    return [("poisson", *sv.opp, 0.0), ("helmholtz u", *sv.opu, shift),
-            ("helmholtz v", *sv.opv, shift)], sv.grid.ncells, dt
+    return (
+        [
+            ("poisson", *sv.opp, 0.0),
+            ("helmholtz u", *sv.opu, shift),
+            ("helmholtz v", *sv.opv, shift),
+        ],
+        sv.grid.ncells,
+        dt,
+    )
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--grids", nargs="+", default=[
-        "bench:400x250:u", "bench:400x250:s", "bench:640x625:u", "bench:640x625:s",
-        "bench:1280x1250:u", "bench:1280x1250:s", "coarse", "medium", "R1"])
+    ap.add_argument(
+        "--grids",
+        nargs="+",
+        default=[
+            "bench:400x250:u",
+            "bench:400x250:s",
+            "bench:640x625:u",
+            "bench:640x625:s",
+            "bench:1280x1250:u",
+            "bench:1280x1250:s",
+            "coarse",
+            "medium",
+            "R1",
+        ],
+    )
     ap.add_argument("--costs", action="store_true", help="re-measure COST_NS first")
     ap.add_argument("--json", help="also write the results to this JSON file")
     args = ap.parse_args(argv)
@@ -56,8 +75,9 @@ def main(argv=None) -> int:
 
     out = {"cost_ns": COST_NS, "loadavg_before": os.getloadavg()}
     if args.costs:
-        out["measured_cost_ns"] = {f"{n}x{m}": measure_costs(n, m)
-                                   for n, m in ((256, 176), (640, 625), (1280, 1250))}
+        out["measured_cost_ns"] = {
+            f"{n}x{m}": measure_costs(n, m) for n, m in ((256, 176), (640, 625), (1280, 1250))
+        }
         for k, v in out["measured_cost_ns"].items():
             print(f"measured {k}: " + ", ".join(f"{a} {b:.3f}" for a, b in v.items()))
     print("| grid | cells | problem | candidate | estimated ns | measured ns | chosen |")
@@ -69,8 +89,11 @@ def main(argv=None) -> int:
             for r in transform_costs(opx, opy, shift):
                 r.update(grid=g, cells=cells, problem=label, dt=dt)
                 rows.append(r)
-                print(f"| {g} | {cells} | {label} | {r['choice']} | {r['estimated_ns']:.1f} | "
-                      f"{r['measured_ns']:.1f} | {'yes' if r['chosen'] else ''} |", flush=True)
+                print(
+                    f"| {g} | {cells} | {label} | {r['choice']} | {r['estimated_ns']:.1f} | "
+                    f"{r['measured_ns']:.1f} | {'yes' if r['chosen'] else ''} |",
+                    flush=True,
+                )
     out["rows"] = rows
     out["loadavg_after"] = os.getloadavg()
     print(f"load average before {out['loadavg_before']}, after {out['loadavg_after']}")

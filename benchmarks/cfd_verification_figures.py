@@ -34,8 +34,9 @@ from nhswim.cfd.verify import (  # noqa: E402
 def _strip(res: dict) -> dict:
     out = dict(res)
     if "runs" in out:
-        out["runs"] = [{k: v for k, v in r.items() if k not in ("state", "solver")}
-                       for r in out["runs"]]
+        out["runs"] = [
+            {k: v for k, v in r.items() if k not in ("state", "solver")} for r in out["runs"]
+        ]
     for k in ("profile_u", "profile_v"):
         out.pop(k, None)
     return out
@@ -43,8 +44,9 @@ def _strip(res: dict) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "docs" / "cfd"
-                                         / "_static"))
+    ap.add_argument(
+        "--out", default=str(Path(__file__).resolve().parents[1] / "docs" / "cfd" / "_static")
+    )
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--only", choices=["tg", "cavity"], help="redo one part, keep the other")
     args = ap.parse_args()
@@ -76,14 +78,27 @@ def taylor_green_figures(out: Path, data: dict, quick: bool) -> None:
         r = taylor_green_space(ns, box=box)
         data[r["case"] + "_space"] = _strip(r)
         h = np.array([x["h"] for x in r["runs"]])
-        ax.loglog(h, [x["err_u"] for x in r["runs"]], mark + "-",
-                  label=f"{r['case']}: max |u error|")
-        ax.loglog(h, [x["err_p"] for x in r["runs"]], mark + "--",
-                  label=f"{r['case']}: max |p error|")
-        print(r["case"], "space orders u", np.round(r["order_u"], 3), "p",
-              np.round(r["order_p"], 3), "l2", np.round(r["order_l2"], 3))
-    ax.loglog(h, 0.5 * h**2 * (data["taylor-green_space"]["runs"][-1]["err_u"] / h[-1] ** 2
-                               / 0.5), "k:", label="slope 2")
+        ax.loglog(
+            h, [x["err_u"] for x in r["runs"]], mark + "-", label=f"{r['case']}: max |u error|"
+        )
+        ax.loglog(
+            h, [x["err_p"] for x in r["runs"]], mark + "--", label=f"{r['case']}: max |p error|"
+        )
+        print(
+            r["case"],
+            "space orders u",
+            np.round(r["order_u"], 3),
+            "p",
+            np.round(r["order_p"], 3),
+            "l2",
+            np.round(r["order_l2"], 3),
+        )
+    ax.loglog(
+        h,
+        0.5 * h**2 * (data["taylor-green_space"]["runs"][-1]["err_u"] / h[-1] ** 2 / 0.5),
+        "k:",
+        label="slope 2",
+    )
     _log_axes(ax)
     ax.set_xlabel("largest cell width h")
     ax.set_ylabel("error at t = 1")
@@ -113,7 +128,6 @@ def taylor_green_figures(out: Path, data: dict, quick: bool) -> None:
     plt.close(fig)
 
 
-
 def cavity_figure(out: Path, data: dict, quick: bool) -> None:
     """Centreline profiles of the cavity at Re 100 and 1000 against Ghia et al."""
     gu, gv = ghia_profiles()
@@ -124,16 +138,24 @@ def cavity_figure(out: Path, data: dict, quick: bool) -> None:
     for re in (100, 1000):
         col = f"Re{re}"
         shift = 0.0 if re == 100 else 0.5
-        axes[0].plot(gu[col] + shift, gu["y"], "ko", mfc="none", ms=5,
-                     label="Ghia et al. (1982)" if re == 100 else None)
+        axes[0].plot(
+            gu[col] + shift,
+            gu["y"],
+            "ko",
+            mfc="none",
+            ms=5,
+            label="Ghia et al. (1982)" if re == 100 else None,
+        )
         axes[1].plot(gv["x"], gv[col] + shift, "ko", mfc="none", ms=5)
     for re, n in runs:
         r = cavity_errors(re, n, steady_tol=1e-5, return_profiles=True)
         data[f"cavity_re{re}_n{n}"] = _strip(r)
-        print(f"cavity Re {re} n {n}: u max err {r['u_max_error']:.4f}, rms "
-              f"{r['u_rms_error']:.4f}; v max err {r['v_max_error']:.4f}, rms "
-              f"{r['v_rms_error']:.4f}; u_min {r['u_min']:.4f} at y {r['y_at_u_min']:.4f}; "
-              f"t {r['t']:.1f}")
+        print(
+            f"cavity Re {re} n {n}: u max err {r['u_max_error']:.4f}, rms "
+            f"{r['u_rms_error']:.4f}; v max err {r['v_max_error']:.4f}, rms "
+            f"{r['v_rms_error']:.4f}; u_min {r['u_min']:.4f} at y {r['y_at_u_min']:.4f}; "
+            f"t {r['t']:.1f}"
+        )
         shift = 0.0 if re == 100 else 0.5
         y, u = r["profile_u"]
         x, v = r["profile_v"]

@@ -23,9 +23,15 @@ def _print(obj, as_json: bool, args: argparse.Namespace | None = None) -> None:
     if as_json:
         from nhswim._provenance import CFD_UNITS, describe
 
-        given = {} if args is None else {
-            k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()
-            if k not in ("func", "json", "command", "cfd_command") and v is not None}
+        given = (
+            {}
+            if args is None
+            else {
+                k: (str(v) if isinstance(v, Path) else v)
+                for k, v in vars(args).items()
+                if k not in ("func", "json", "command", "cfd_command") and v is not None
+            }
+        )
         config = obj.get("config") if isinstance(obj.get("config"), dict) else {}
         folder = getattr(args, "folder", None)
         if not config and folder is not None and (Path(folder) / "config.json").is_file():
@@ -40,8 +46,21 @@ def _print(obj, as_json: bool, args: argparse.Namespace | None = None) -> None:
 
 
 #: Configuration keys that are the physics of a case (the rest are numerical settings).
-_PHYSICS_KEYS = ("case", "re", "nu", "inflow", "kick", "kc", "amplitude", "frequency",
-                 "bodies", "motion", "initial_speed", "fin_thickness", "ib_width")
+_PHYSICS_KEYS = (
+    "case",
+    "re",
+    "nu",
+    "inflow",
+    "kick",
+    "kc",
+    "amplitude",
+    "frequency",
+    "bodies",
+    "motion",
+    "initial_speed",
+    "fin_thickness",
+    "ib_width",
+)
 
 
 def _json(p) -> None:
@@ -57,8 +76,7 @@ def _blowup_guard(func):
         except CFDError as exc:
             # a refused resume (CheckpointError) is the folder's fault: exit 2, not 1
             code = 2 if isinstance(exc, CheckpointError) else 1
-            print(f"nhswim cfd {args.cfd_command}: {type(exc).__name__}: {exc}",
-                  file=sys.stderr)
+            print(f"nhswim cfd {args.cfd_command}: {type(exc).__name__}: {exc}", file=sys.stderr)
             return code
 
     return wrapped
@@ -75,8 +93,8 @@ def _resolution(text: str) -> str | int:
         v = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(
-            f"{text!r} is not one of {names} or an integer number of cells per diameter "
-            f"in [8, 200]") from None
+            f"{text!r} is not one of {names} or an integer number of cells per diameter in [8, 200]"
+        ) from None
     if not 8 <= v <= 200:
         raise argparse.ArgumentTypeError(f"{v} cells per diameter is not in [8, 200]")
     return v
@@ -89,22 +107,26 @@ _CYLINDER_RE = (0.0, 1e4)
 def _verify_cylinder(args) -> int:
     for opt in ("n", "nu"):
         if getattr(args, opt) is not None:
-            raise ValueError(f"--{opt} does not apply to case cylinder (use --re and "
-                             f"--resolution)")
+            raise ValueError(f"--{opt} does not apply to case cylinder (use --re and --resolution)")
     re = 100.0 if args.re is None else args.re
     lo, hi = _CYLINDER_RE
     if not lo < re <= hi:
-        raise ValueError(f"--re = {re:g} is not in the allowed range ({lo:g}, {hi:g}] "
-                         f"for case cylinder")
+        raise ValueError(
+            f"--re = {re:g} is not in the allowed range ({lo:g}, {hi:g}] for case cylinder"
+        )
     try:
         from nhswim.cfd.verify_ib import cylinder_flow
     except ImportError as exc:
         from nhswim.cfd.errors import CFDError
 
         raise CFDError(f"the cylinder verification is not available ({exc})") from None
-    out = cylinder_flow(re, "default" if args.resolution is None else args.resolution,
-                        cycles=20 if args.cycles is None else args.cycles, t_max=args.t_max,
-                        progress=sys.stderr.isatty() and not args.json)
+    out = cylinder_flow(
+        re,
+        "default" if args.resolution is None else args.resolution,
+        cycles=20 if args.cycles is None else args.cycles,
+        t_max=args.t_max,
+        progress=sys.stderr.isatty() and not args.json,
+    )
     _print(out, args.json, args)
     return 0
 
@@ -124,11 +146,20 @@ def _verify(args) -> int:
         ns = ns or [16, 32, 64]
         if len(ns) > 1:
             res = verify.taylor_green_space(ns, box=box, nu=args.nu)
-            out = {"case": res["case"], "n": res["n"],
-                   "errors": [{k: r[k] for k in ("h", "dt", "err_u", "err_v", "err_l2", "err_p",
-                                                 "max_divergence")} for r in res["runs"]],
-                   "order_u": res["order_u"], "order_l2": res["order_l2"],
-                   "order_p": res["order_p"]}
+            out = {
+                "case": res["case"],
+                "n": res["n"],
+                "errors": [
+                    {
+                        k: r[k]
+                        for k in ("h", "dt", "err_u", "err_v", "err_l2", "err_p", "max_divergence")
+                    }
+                    for r in res["runs"]
+                ],
+                "order_u": res["order_u"],
+                "order_l2": res["order_l2"],
+                "order_p": res["order_p"],
+            }
         else:
             out = verify.taylor_green_errors(ns[0], box=box, nu=args.nu)
             out["case"] = args.case
@@ -141,15 +172,33 @@ def _verify(args) -> int:
             # Ghia et al. carry their own error of a few 1e-3, so this is not an order of
             # accuracy of the solver; it shows how the difference from the tables evolves
             out["order_u_rms_vs_ghia"] = verify.observed_orders(
-                [1 / n for n in ns], [r["u_rms_error"] for r in runs])
+                [1 / n for n in ns], [r["u_rms_error"] for r in runs]
+            )
     _print(out, args.json, args)
     return 0
 
 
 #: ``run`` options passed to the case as they are (``None``: not given).
-_RUN_OPTIONS = ("n", "re", "t_end", "dt", "cfl", "resolution", "inflow", "kick", "kc",
-                "amplitude", "frequency", "coupling", "checkpoint_every", "series_every",
-                "snapshot_interval", "max_steps", "max_periods", "initial_speed")
+_RUN_OPTIONS = (
+    "n",
+    "re",
+    "t_end",
+    "dt",
+    "cfl",
+    "resolution",
+    "inflow",
+    "kick",
+    "kc",
+    "amplitude",
+    "frequency",
+    "coupling",
+    "checkpoint_every",
+    "series_every",
+    "snapshot_interval",
+    "max_steps",
+    "max_periods",
+    "initial_speed",
+)
 
 
 def _read_options(path: str | None) -> dict:
@@ -176,8 +225,13 @@ def _run(args) -> int:
     opts.update({k: getattr(args, k) for k in _RUN_OPTIONS if getattr(args, k) is not None})
     if args.parquet:
         opts["series_parquet"] = True
-    res = run_case(args.case, args.folder, overwrite=args.overwrite,
-                   progress=sys.stderr.isatty() and not args.json, **opts)
+    res = run_case(
+        args.case,
+        args.folder,
+        overwrite=args.overwrite,
+        progress=sys.stderr.isatty() and not args.json,
+        **opts,
+    )
     _print(res, args.json, args)
     return 0
 
@@ -209,11 +263,13 @@ def _bench(args) -> int:
     if args.ib:
         if args.baseline:
             raise ValueError("--baseline and --ib cannot be combined")
-        _print(bench_ib(args.nx, args.ny, stretched=args.stretched, steps=args.steps),
-               args.json, args)
+        _print(
+            bench_ib(args.nx, args.ny, stretched=args.stretched, steps=args.steps), args.json, args
+        )
         return 0
-    res = bench_step(args.nx, args.ny, stretched=args.stretched, steps=args.steps,
-                     baseline=args.baseline)
+    res = bench_step(
+        args.nx, args.ny, stretched=args.stretched, steps=args.steps, baseline=args.baseline
+    )
     _print(res, args.json, args)
     return 0
 
@@ -250,9 +306,11 @@ def _case_range(key: str) -> Number:
 def _check_bench(args) -> None:
     cells = args.nx * args.ny
     if cells > MAX_BENCH_CELLS and not args.allow_large:
-        raise UsageError(f"--nx x --ny = {cells} cells is above {MAX_BENCH_CELLS}, the size "
-                         f"bound for a {MACHINE} machine (about {cells * 240 / 2**30:.0f} GiB); "
-                         "add --allow-large to go past it deliberately")
+        raise UsageError(
+            f"--nx x --ny = {cells} cells is above {MAX_BENCH_CELLS}, the size "
+            f"bound for a {MACHINE} machine (about {cells * 240 / 2**30:.0f} GiB); "
+            "add --allow-large to go past it deliberately"
+        )
 
 
 def _check_run(args) -> None:
@@ -261,43 +319,78 @@ def _check_run(args) -> None:
         import importlib.util
 
         if importlib.util.find_spec("pyarrow") is None:
-            raise UsageError("--parquet: writing series.parquet needs pyarrow (pip install "
-                             "pyarrow)")
+            raise UsageError(
+                "--parquet: writing series.parquet needs pyarrow (pip install pyarrow)"
+            )
     if args.snapshot_interval is not None and args.t_end is not None:
         count = args.t_end / args.snapshot_interval
         if count > MAX_SNAPSHOTS and not args.allow_large:
-            raise UsageError(f"--t-end / --snapshot-interval = {count:.3g} snapshots is above "
-                             f"{MAX_SNAPSHOTS}, the size bound for a {MACHINE} machine (a "
-                             "NetCDF file each); add --allow-large to go past it deliberately")
+            raise UsageError(
+                f"--t-end / --snapshot-interval = {count:.3g} snapshots is above "
+                f"{MAX_SNAPSHOTS}, the size bound for a {MACHINE} machine (a "
+                "NetCDF file each); add --allow-large to go past it deliberately"
+            )
 
 
 def register(subparsers) -> None:
     """Add the ``cfd`` command and its subcommands to an argparse subparsers object."""
-    cfd = subparsers.add_parser("cfd", help="2-D Navier-Stokes reference solver",
-                                description="2-D incompressible Navier-Stokes reference solver.")
-    sub = cfd.add_subparsers(dest="cfd_command", metavar="SUBCOMMAND",
-                             parser_class=type(cfd), help="what to run")
+    cfd = subparsers.add_parser(
+        "cfd",
+        help="2-D Navier-Stokes reference solver",
+        description="2-D incompressible Navier-Stokes reference solver.",
+    )
+    sub = cfd.add_subparsers(
+        dest="cfd_command", metavar="SUBCOMMAND", parser_class=type(cfd), help="what to run"
+    )
     sub.required = True
 
-    p = sub.add_parser("verify", help="run a verification case and print its errors",
-                       description="Run a verification case and print its errors; for "
-                       "cylinder, the Strouhal number, mean drag, lift amplitude and grid.")
-    p.add_argument("case", choices=["taylor-green", "taylor-green-box", "cavity", "cylinder"],
-                   help="verification case")
-    p.add_argument("--n", type=Number(int, 4, 4096, cap=MAX_N, cost="n^2 cells, about 240 B "
-                   "each"), nargs="+", help="cells per direction (a list gives observed "
-                   "orders); Taylor-Green and cavity (default: 16 32 64; cavity 64)")
-    p.add_argument("--re", type=Number(float, 0.0, 1e4, lo_open=True), help="Reynolds "
-                   "number: cavity 100 or 1000; cylinder U D / nu in (0, 10000] (default: 100)")
-    p.add_argument("--nu", type=Number(float, 0.0, 100.0, lo_open=True), help="Taylor-Green "
-                   "viscosity, in (0, 100] (default: the case's, 0.1)")
-    p.add_argument("--resolution", type=_resolution, help="cylinder only: coarse, default, "
-                   "fine, finer (16, 24, 32, 48 cells per diameter) or a number in [8, 200] "
-                   "(default: default)")
-    p.add_argument("--cycles", type=Number(int, 2, 1000), help="cylinder only: shedding cycles "
-                   "to run (statistics over the last half), in [2, 1000] (default 20)")
-    p.add_argument("--t-max", type=_TIME, help="cylinder only: stop at this time "
-                   "(D/U) even if fewer cycles were reached, in (0, 1e6]")
+    p = sub.add_parser(
+        "verify",
+        help="run a verification case and print its errors",
+        description="Run a verification case and print its errors; for "
+        "cylinder, the Strouhal number, mean drag, lift amplitude and grid.",
+    )
+    p.add_argument(
+        "case",
+        choices=["taylor-green", "taylor-green-box", "cavity", "cylinder"],
+        help="verification case",
+    )
+    p.add_argument(
+        "--n",
+        type=Number(int, 4, 4096, cap=MAX_N, cost="n^2 cells, about 240 B each"),
+        nargs="+",
+        help="cells per direction (a list gives observed "
+        "orders); Taylor-Green and cavity (default: 16 32 64; cavity 64)",
+    )
+    p.add_argument(
+        "--re",
+        type=Number(float, 0.0, 1e4, lo_open=True),
+        help="Reynolds number: cavity 100 or 1000; cylinder U D / nu in (0, 10000] (default: 100)",
+    )
+    p.add_argument(
+        "--nu",
+        type=Number(float, 0.0, 100.0, lo_open=True),
+        help="Taylor-Green viscosity, in (0, 100] (default: the case's, 0.1)",
+    )
+    p.add_argument(
+        "--resolution",
+        type=_resolution,
+        help="cylinder only: coarse, default, "
+        "fine, finer (16, 24, 32, 48 cells per diameter) or a number in [8, 200] "
+        "(default: default)",
+    )
+    p.add_argument(
+        "--cycles",
+        type=Number(int, 2, 1000),
+        help="cylinder only: shedding cycles "
+        "to run (statistics over the last half), in [2, 1000] (default 20)",
+    )
+    p.add_argument(
+        "--t-max",
+        type=_TIME,
+        help="cylinder only: stop at this time "
+        "(D/U) even if fewer cycles were reached, in (0, 1e6]",
+    )
     _json(p)
     add_allow_large(p)
     p.set_defaults(func=_verify)
@@ -306,103 +399,186 @@ def register(subparsers) -> None:
     from nhswim.cfd.slotcar_cases import SLOTCAR_CASES
 
     slotcar_names = (*SLOTCAR_CASES, "case1", "case2", "case3", "case4")
-    p = sub.add_parser("run", help="run a case into a run folder",
-                       description="Run a named case from its initial condition into a run "
-                       "folder (series.csv, snapshots, checkpoints).  Options not given keep "
-                       "the case's defaults (nhswim.cfd.cases).  The Table 2 slot-car cases "
-                       "(case1_t10_a02_re3 ... case4_t40_a02_re3, or case1 ... case4 for the "
-                       "baselines) run until steady swimming or --max-periods.")
-    p.add_argument("case", choices=(*CASES, *slotcar_names), metavar="case",
-                   help=f"case name: one of {', '.join(CASES)}, or a Table 2 slot-car case "
-                   f"({', '.join(slotcar_names)})")
+    p = sub.add_parser(
+        "run",
+        help="run a case into a run folder",
+        description="Run a named case from its initial condition into a run "
+        "folder (series.csv, snapshots, checkpoints).  Options not given keep "
+        "the case's defaults (nhswim.cfd.cases).  The Table 2 slot-car cases "
+        "(case1_t10_a02_re3 ... case4_t40_a02_re3, or case1 ... case4 for the "
+        "baselines) run until steady swimming or --max-periods.",
+    )
+    p.add_argument(
+        "case",
+        choices=(*CASES, *slotcar_names),
+        metavar="case",
+        help=f"case name: one of {', '.join(CASES)}, or a Table 2 slot-car case "
+        f"({', '.join(slotcar_names)})",
+    )
     p.add_argument("folder", help="run folder to create (or, with --overwrite, to replace)")
-    p.add_argument("--options", metavar="FILE", type=existing_file, help="JSON file with case "
-                   "and run options (e.g. bodies, motion); the options below override it")
-    p.add_argument("--n", type=Number(int, 4, 4096, cap=MAX_N, cost="about n^2 cells, 240 B "
-                   "each"), help="cells per unit length (grid cases), in [4, 4096]")
-    p.add_argument("--re", type=Number(float, 0.0, 1e6, lo_open=True),
-                   help="Reynolds number, sets nu = 1/re, in (0, 1e6]")
-    p.add_argument("--resolution", help="body cases: coarse, default, fine, finer or cells per "
-                   "diameter in [8, 200]; slot-car cases and channel: a slot-car resolution "
-                   "(C0, coarse, medium, fine, R1, R2, R3; default coarse)")
-    p.add_argument("--max-periods", type=Number(int, 1, cap=MAX_PERIODS, cost="hours per 100 "
-                   "periods at the finer resolutions"), help="slot-car cases: stop after this "
-                   "many stroke periods if not steady (default 100)")
-    p.add_argument("--initial-speed", type=Number(float, 0.0, 10.0, lo_open=True),
-                   help="slot-car cases: initial swimming speed U(0) in L/T, in (0, 10] "
-                   "(default 1, the paper's)")
-    p.add_argument("--inflow", type=_case_range("inflow"), help="inflow speed U (L/T), in "
-                   "[-10, 10]; 0 for fluid at rest")
-    p.add_argument("--kick", type=_case_range("kick"), help="cylinder: peak surface speed of "
-                   "the start-up spin over U, in [0, 2] (0: none)")
-    p.add_argument("--kc", type=_case_range("kc"), help="oscillating-cylinder: "
-                   "Keulegan-Carpenter number U_max T / D, in (0, 50]")
-    p.add_argument("--amplitude", type=_case_range("amplitude"), help="pitching-plate: pitch "
-                   "amplitude (rad), in [0, pi/2]")
-    p.add_argument("--frequency", type=_case_range("frequency"), help="pitching-plate: pitch "
-                   "frequency (U/D), in (0, 10]")
-    p.add_argument("--coupling", choices=["explicit", "subiterations"], help="coupling of "
-                   "free bodies to the flow (default explicit)")
-    p.add_argument("--t-end", type=_TIME, help="end time, in (0, 1e6] (default: the "
-                   "case's)")
-    p.add_argument("--dt", type=_TIME, help="fixed time step, in (0, 1e6] (default: "
-                   "adaptive)")
-    p.add_argument("--cfl", type=Number(float, 0.0, 1.0, lo_open=True),
-                   help="Courant number target, in (0, 1] (default: the case's)")
-    p.add_argument("--checkpoint-every", type=_COUNT, help="steps between checkpoints "
-                   "(default: the case's)")
-    p.add_argument("--series-every", type=_COUNT, help="steps between rows of series.csv "
-                   "(default: the case's)")
-    p.add_argument("--snapshot-interval", type=_TIME, help="time between snapshots "
-                   "(default: only the final one)")
-    p.add_argument("--max-steps", type=_STEPS, help="stop (with a checkpoint) after "
-                   "this many steps (default: no limit)")
-    p.add_argument("--parquet", action="store_true", help="also write series.parquet (needs "
-                   "pyarrow)")
+    p.add_argument(
+        "--options",
+        metavar="FILE",
+        type=existing_file,
+        help="JSON file with case "
+        "and run options (e.g. bodies, motion); the options below override it",
+    )
+    p.add_argument(
+        "--n",
+        type=Number(int, 4, 4096, cap=MAX_N, cost="about n^2 cells, 240 B each"),
+        help="cells per unit length (grid cases), in [4, 4096]",
+    )
+    p.add_argument(
+        "--re",
+        type=Number(float, 0.0, 1e6, lo_open=True),
+        help="Reynolds number, sets nu = 1/re, in (0, 1e6]",
+    )
+    p.add_argument(
+        "--resolution",
+        help="body cases: coarse, default, fine, finer or cells per "
+        "diameter in [8, 200]; slot-car cases and channel: a slot-car resolution "
+        "(C0, coarse, medium, fine, R1, R2, R3; default coarse)",
+    )
+    p.add_argument(
+        "--max-periods",
+        type=Number(int, 1, cap=MAX_PERIODS, cost="hours per 100 periods at the finer resolutions"),
+        help="slot-car cases: stop after this many stroke periods if not steady (default 100)",
+    )
+    p.add_argument(
+        "--initial-speed",
+        type=Number(float, 0.0, 10.0, lo_open=True),
+        help="slot-car cases: initial swimming speed U(0) in L/T, in (0, 10] "
+        "(default 1, the paper's)",
+    )
+    p.add_argument(
+        "--inflow",
+        type=_case_range("inflow"),
+        help="inflow speed U (L/T), in [-10, 10]; 0 for fluid at rest",
+    )
+    p.add_argument(
+        "--kick",
+        type=_case_range("kick"),
+        help="cylinder: peak surface speed of the start-up spin over U, in [0, 2] (0: none)",
+    )
+    p.add_argument(
+        "--kc",
+        type=_case_range("kc"),
+        help="oscillating-cylinder: Keulegan-Carpenter number U_max T / D, in (0, 50]",
+    )
+    p.add_argument(
+        "--amplitude",
+        type=_case_range("amplitude"),
+        help="pitching-plate: pitch amplitude (rad), in [0, pi/2]",
+    )
+    p.add_argument(
+        "--frequency",
+        type=_case_range("frequency"),
+        help="pitching-plate: pitch frequency (U/D), in (0, 10]",
+    )
+    p.add_argument(
+        "--coupling",
+        choices=["explicit", "subiterations"],
+        help="coupling of free bodies to the flow (default explicit)",
+    )
+    p.add_argument("--t-end", type=_TIME, help="end time, in (0, 1e6] (default: the case's)")
+    p.add_argument("--dt", type=_TIME, help="fixed time step, in (0, 1e6] (default: adaptive)")
+    p.add_argument(
+        "--cfl",
+        type=Number(float, 0.0, 1.0, lo_open=True),
+        help="Courant number target, in (0, 1] (default: the case's)",
+    )
+    p.add_argument(
+        "--checkpoint-every", type=_COUNT, help="steps between checkpoints (default: the case's)"
+    )
+    p.add_argument(
+        "--series-every", type=_COUNT, help="steps between rows of series.csv (default: the case's)"
+    )
+    p.add_argument(
+        "--snapshot-interval",
+        type=_TIME,
+        help="time between snapshots (default: only the final one)",
+    )
+    p.add_argument(
+        "--max-steps",
+        type=_STEPS,
+        help="stop (with a checkpoint) after this many steps (default: no limit)",
+    )
+    p.add_argument(
+        "--parquet", action="store_true", help="also write series.parquet (needs pyarrow)"
+    )
     p.add_argument("--overwrite", action="store_true", help="replace a run in the folder")
     _json(p)
     add_allow_large(p)
     p.set_defaults(func=_run)
 
-    p = sub.add_parser("resume", help="continue a run from its newest valid checkpoint",
-                       description="Continue a run bit-identically from its newest checkpoint "
-                       "whose SHA-256 verifies (saying so when newer ones are corrupt or "
-                       "missing).  An edited config.json or a run that is still alive is "
-                       "refused (exit 2).")
+    p = sub.add_parser(
+        "resume",
+        help="continue a run from its newest valid checkpoint",
+        description="Continue a run bit-identically from its newest checkpoint "
+        "whose SHA-256 verifies (saying so when newer ones are corrupt or "
+        "missing).  An edited config.json or a run that is still alive is "
+        "refused (exit 2).",
+    )
     p.add_argument("folder", type=existing_dir, help="run folder (an existing one)")
-    p.add_argument("--t-end", type=_TIME, help="new end time, in (0, 1e6] (default: the "
-                   "run's)")
-    p.add_argument("--max-steps", type=_STEPS, help="stop (with a checkpoint) after "
-                   "this many steps (default: no limit)")
+    p.add_argument("--t-end", type=_TIME, help="new end time, in (0, 1e6] (default: the run's)")
+    p.add_argument(
+        "--max-steps",
+        type=_STEPS,
+        help="stop (with a checkpoint) after this many steps (default: no limit)",
+    )
     _json(p)
     add_allow_large(p)
     p.set_defaults(func=_resume)
 
-    p = sub.add_parser("status", help="print the status of a run folder",
-                       description="Print the status of a run folder: a run recorded as "
-                       "running whose process is gone (or whose heartbeat is stale) is "
-                       "reported as interrupted, with the checkpoint a resume would use.")
+    p = sub.add_parser(
+        "status",
+        help="print the status of a run folder",
+        description="Print the status of a run folder: a run recorded as "
+        "running whose process is gone (or whose heartbeat is stale) is "
+        "reported as interrupted, with the checkpoint a resume would use.",
+    )
     p.add_argument("folder", type=existing_dir, help="run folder (an existing one)")
-    p.add_argument("--json", action="store_true", help="print the result as JSON on stdout "
-                   "(with the configuration)")
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="print the result as JSON on stdout (with the configuration)",
+    )
     p.set_defaults(func=_status)
 
-    p = sub.add_parser("bench", help="time the step on a benchmark grid",
-                       description="Time the solver step on a benchmark grid (and, with --ib, "
-                       "the immersed boundary with one moving foil).")
-    p.add_argument("--nx", type=Number(int, MIN_BENCH_NX, MAX_BENCH_NX), required=True,
-                   help=f"cells along x (always stretched), in [{MIN_BENCH_NX}, {MAX_BENCH_NX}]")
-    p.add_argument("--ny", type=Number(int, 16, 100_000), required=True,
-                   help=f"cells along y, in [16, 100000] (with --stretched in "
-                   f"[{MIN_BENCH_NY_STRETCHED}, {MAX_BENCH_NX}]); --nx x --ny at most 2e7 "
-                   "without --allow-large")
+    p = sub.add_parser(
+        "bench",
+        help="time the step on a benchmark grid",
+        description="Time the solver step on a benchmark grid (and, with --ib, "
+        "the immersed boundary with one moving foil).",
+    )
+    p.add_argument(
+        "--nx",
+        type=Number(int, MIN_BENCH_NX, MAX_BENCH_NX),
+        required=True,
+        help=f"cells along x (always stretched), in [{MIN_BENCH_NX}, {MAX_BENCH_NX}]",
+    )
+    p.add_argument(
+        "--ny",
+        type=Number(int, 16, 100_000),
+        required=True,
+        help=f"cells along y, in [16, 100000] (with --stretched in "
+        f"[{MIN_BENCH_NY_STRETCHED}, {MAX_BENCH_NX}]); --nx x --ny at most 2e7 "
+        "without --allow-large",
+    )
     p.add_argument("--stretched", action="store_true", help="stretch both directions")
-    p.add_argument("--steps", type=Number(int, 1, cap=1000, cost="three timed rounds"),
-                   default=10, help="steps per timed round")
-    p.add_argument("--baseline", action="store_true",
-                   help="also time the spsolve baseline (slow)")
-    p.add_argument("--ib", action="store_true", help="time the immersed boundary with one "
-                   "pitching and heaving foil instead (side by side with the bare step)")
+    p.add_argument(
+        "--steps",
+        type=Number(int, 1, cap=1000, cost="three timed rounds"),
+        default=10,
+        help="steps per timed round",
+    )
+    p.add_argument("--baseline", action="store_true", help="also time the spsolve baseline (slow)")
+    p.add_argument(
+        "--ib",
+        action="store_true",
+        help="time the immersed boundary with one "
+        "pitching and heaving foil instead (side by side with the bare step)",
+    )
     _json(p)
     add_allow_large(p)
     p.set_defaults(func=_bench)

@@ -18,7 +18,6 @@ import numpy as np
 try:
     from numba import njit, prange
 except ImportError:  # importable without Numba (docs, doctests); the kernels then refuse
-
     prange = range
 
     def njit(*_args, **_kwargs):
@@ -33,6 +32,7 @@ except ImportError:  # importable without Numba (docs, doctests); the kernels th
             return missing
 
         return decorate
+
 
 _JIT = {"cache": True, "nogil": True}
 
@@ -49,8 +49,26 @@ def corner_flux(up, vp, wy_lo, wy_hi, wx_lo, wx_hi, uv):  # pragma: no cover - c
 
 
 @njit(parallel=True, **_JIT)
-def explicit_u(up, uv, u, hu_prev, p, inv_dx_ext, inv_hx, inv_hy, inv_dy, s1, s0, c, sg,
-               periodic, beta, rhs, cu, uhat):  # pragma: no cover - compiled
+def explicit_u(
+    up,
+    uv,
+    u,
+    hu_prev,
+    p,
+    inv_dx_ext,
+    inv_hx,
+    inv_hy,
+    inv_dy,
+    s1,
+    s0,
+    c,
+    sg,
+    periodic,
+    beta,
+    rhs,
+    cu,
+    uhat,
+):  # pragma: no cover - compiled
     """Convection, Laplacian, AB2, pressure gradient of ``u`` in one pass.
 
     ``cu = div(u u)``; ``rhs = s1 cu + s0 hu_prev + c u - lap u + sg dp/dx``
@@ -89,8 +107,26 @@ def explicit_u(up, uv, u, hu_prev, p, inv_dx_ext, inv_hx, inv_hy, inv_dy, s1, s0
 
 
 @njit(parallel=True, **_JIT)
-def explicit_v(vp, uv, v, hv_prev, p, inv_hx, inv_dx, inv_dy_ext, inv_hy, s1, s0, c, sg,
-               periodic, beta, rhs, cv, vhat):  # pragma: no cover - compiled
+def explicit_v(
+    vp,
+    uv,
+    v,
+    hv_prev,
+    p,
+    inv_hx,
+    inv_dx,
+    inv_dy_ext,
+    inv_hy,
+    s1,
+    s0,
+    c,
+    sg,
+    periodic,
+    beta,
+    rhs,
+    cv,
+    vhat,
+):  # pragma: no cover - compiled
     """The same as :func:`explicit_u` for ``v`` (gradient along y)."""
     n0, n1 = v.shape
     want_hat = vhat.shape[0] > 0
@@ -199,8 +235,10 @@ def courant(u, v, half_inv_dx, half_inv_dy, rowmax, rowarg):  # pragma: no cover
     for i in prange(n0):
         best, arg = -1.0, 0
         for j in range(n1):
-            c = abs(u[i + 1, j] + u[i, j]) * half_inv_dx[i] + abs(
-                v[i, j + 1] + v[i, j]) * half_inv_dy[j]
+            c = (
+                abs(u[i + 1, j] + u[i, j]) * half_inv_dx[i]
+                + abs(v[i, j + 1] + v[i, j]) * half_inv_dy[j]
+            )
             if not np.isfinite(c):
                 best, arg = np.inf, j
                 break
@@ -289,8 +327,9 @@ def jacobi(x, xn, r, lx, dx, ux, ly, dy, uy, shift):  # pragma: no cover - compi
             continue
         out[0] = (ri[0] - a * xm[0] - b * xp[0] - uy[0] * xc[1]) / (di + dy[0])
         for j in range(1, n1 - 1):
-            out[j] = (ri[j] - a * xm[j] - b * xp[j] - ly[j] * xc[j - 1]
-                      - uy[j] * xc[j + 1]) / (di + dy[j])
+            out[j] = (ri[j] - a * xm[j] - b * xp[j] - ly[j] * xc[j - 1] - uy[j] * xc[j + 1]) / (
+                di + dy[j]
+            )
         j = n1 - 1
         out[j] = (ri[j] - a * xm[j] - b * xp[j] - ly[j] * xc[j - 1]) / (di + dy[j])
 
@@ -350,9 +389,33 @@ def shifted(a, value, out):  # pragma: no cover - compiled
 
 
 @njit(**_JIT)
-def raster_band(xs, ys, wx, wy, i0, i1, j0, j1, px, py, c, s, box, pad,
-                rx0, ry0, rh, tab, margin, width, retraction,
-                out_i, out_j, out_chi, out_vol):  # pragma: no cover - compiled
+def raster_band(
+    xs,
+    ys,
+    wx,
+    wy,
+    i0,
+    i1,
+    j0,
+    j1,
+    px,
+    py,
+    c,
+    s,
+    box,
+    pad,
+    rx0,
+    ry0,
+    rh,
+    tab,
+    margin,
+    width,
+    retraction,
+    out_i,
+    out_j,
+    out_chi,
+    out_vol,
+):  # pragma: no cover - compiled
     """Solid fractions of a rigidly placed, tabulated shape on the faces of a block.
 
     The compiled form of :meth:`nhswim.cfd.ibm.ImmersedBoundary._patch` for a
@@ -377,8 +440,12 @@ def raster_band(xs, ys, wx, wy, i0, i1, j0, j1, px, py, c, s, box, pad,
             dy = ys[j] - py
             xi = c * dx + s * dy
             eta = -s * dx + c * dy
-            if not (xi > box[0] - pad and xi < box[1] + pad
-                    and eta > box[2] - pad and eta < box[3] + pad):
+            if not (
+                xi > box[0] - pad
+                and xi < box[1] + pad
+                and eta > box[2] - pad
+                and eta < box[3] + pad
+            ):
                 continue
             vol = wx[i] * wy[j]
             eps = width * np.sqrt(vol)
@@ -390,8 +457,9 @@ def raster_band(xs, ys, wx, wy, i0, i1, j0, j1, px, py, c, s, box, pad,
                 ii = min(int(fx), nx - 2)
                 jj = min(int(fy), ny - 2)
                 tx, ty = fx - ii, fy - jj
-                d = ((1 - tx) * ((1 - ty) * tab[ii, jj] + ty * tab[ii, jj + 1])
-                     + tx * ((1 - ty) * tab[ii + 1, jj] + ty * tab[ii + 1, jj + 1]))
+                d = (1 - tx) * ((1 - ty) * tab[ii, jj] + ty * tab[ii, jj + 1]) + tx * (
+                    (1 - ty) * tab[ii + 1, jj] + ty * tab[ii + 1, jj + 1]
+                )
             else:
                 ex = max(max(box[0] - xi, xi - box[1]), 0.0)
                 ey = max(max(box[2] - eta, eta - box[3]), 0.0)

@@ -108,12 +108,23 @@ class RunStatus:
 
     def write(self, state: str, step: int, t: float, **fields) -> None:
         now = time.time()
-        write_json(self.path, {
-            "state": state, "step": step, "t": t, "t_end": self.t_end, **self.extra,
-            **fields, "process": self.process, "heartbeat": now,
-            "heartbeat_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(now)),
-            "heartbeat_every_s": HEARTBEAT_S, "stale_after_s": STALE_AFTER_S,
-            "config": self.cfg})
+        write_json(
+            self.path,
+            {
+                "state": state,
+                "step": step,
+                "t": t,
+                "t_end": self.t_end,
+                **self.extra,
+                **fields,
+                "process": self.process,
+                "heartbeat": now,
+                "heartbeat_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(now)),
+                "heartbeat_every_s": HEARTBEAT_S,
+                "stale_after_s": STALE_AFTER_S,
+                "config": self.cfg,
+            },
+        )
         self.last = time.monotonic()
 
 
@@ -141,12 +152,14 @@ def refuse_live(folder: Path) -> None:
         return  # this process (an earlier run that raised)
     live = liveness(st)
     if live["alive"]:
-        raise ValueError(f"folder = {str(folder)!r} is being run ({live['reason']}); stop "
-                         f"that run first")
+        raise ValueError(
+            f"folder = {str(folder)!r} is being run ({live['reason']}); stop that run first"
+        )
 
 
 def differing(a: dict, b: dict) -> list[str]:
     """The keys whose values differ between two configurations (as JSON: NaN equals NaN)."""
+
     def canon(cfg, k):
         return json.dumps(cfg[k], sort_keys=True) if k in cfg else None
 
@@ -172,30 +185,42 @@ def config_edits(folder: Path, st: dict | None, ck_physics: dict, physics) -> No
         on_disk = physics(on_disk)
     diff = differing(ref, on_disk)
     if diff:
-        detail = ", ".join(f"{k}: written {ref.get(k, '(absent)')!r}, now "
-                           f"{on_disk.get(k, '(absent)')!r}" for k in diff)
-        raise ValueError(f"resume refused, {path} was edited: it differs from {what} "
-                         f"({detail}); restore the file and pass changes to resume "
-                         f"(t_end, max_steps, run options)")
+        detail = ", ".join(
+            f"{k}: written {ref.get(k, '(absent)')!r}, now {on_disk.get(k, '(absent)')!r}"
+            for k in diff
+        )
+        raise ValueError(
+            f"resume refused, {path} was edited: it differs from {what} "
+            f"({detail}); restore the file and pass changes to resume "
+            f"(t_end, max_steps, run options)"
+        )
 
 
 def fallback(folder: Path, found: dict, step: int, t: float) -> dict:
     """Say which checkpoint a resume fell back to; set the passed-over ones aside."""
     rej = found["rejected"]
     newest = max([r["step"] for r in rej] + [step])
-    out = {"file": found["path"].name, "step": step, "t": t,
-           "rejected": [r["reason"] for r in rej], "steps_lost": newest - step}
+    out = {
+        "file": found["path"].name,
+        "step": step,
+        "t": t,
+        "rejected": [r["reason"] for r in rej],
+        "steps_lost": newest - step,
+    }
     if found["pointer_problem"]:
         out["pointer_problem"] = found["pointer_problem"]
     for r in rej:  # kept as evidence, out of the way of the pruning of old checkpoints
         p = folder / "checkpoints" / r["file"]
         if p.exists():
             os.replace(p, p.with_name(p.name + ".rejected"))
-    why = "; ".join(out["rejected"] + ([out["pointer_problem"]] if "pointer_problem" in out
-                                       else []))
-    print(f"nhswim.cfd resume: {why}; resuming from {out['file']} (step {step}, "
-          f"t = {t:.6g}), {out['steps_lost']} steps before the newest checkpoint",
-          file=sys.stderr)
+    why = "; ".join(
+        out["rejected"] + ([out["pointer_problem"]] if "pointer_problem" in out else [])
+    )
+    print(
+        f"nhswim.cfd resume: {why}; resuming from {out['file']} (step {step}, "
+        f"t = {t:.6g}), {out['steps_lost']} steps before the newest checkpoint",
+        file=sys.stderr,
+    )
     return out
 
 
@@ -212,9 +237,12 @@ def _proc_start(pid: int) -> str | None:
 
 def process_record() -> dict:
     """The process writing a run folder: ``pid``, ``host``, ``started``, ``proc_start``."""
-    return {"pid": os.getpid(), "host": socket.gethostname(),
-            "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-            "proc_start": _proc_start(os.getpid())}
+    return {
+        "pid": os.getpid(),
+        "host": socket.gethostname(),
+        "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        "proc_start": _proc_start(os.getpid()),
+    }
 
 
 def process_alive(proc: dict) -> bool | None:
@@ -258,8 +286,12 @@ def liveness(status: dict, now: float | None = None) -> dict:
         return {**out, "alive": False, "reason": f"process {where} is gone"}
     if alive:
         if age is not None and age > stale:
-            return {**out, "alive": True, "reason": f"process {where} is alive, but its "
-                    f"last heartbeat is {age:.0f} s old (stalled?)"}
+            return {
+                **out,
+                "alive": True,
+                "reason": f"process {where} is alive, but its "
+                f"last heartbeat is {age:.0f} s old (stalled?)",
+            }
         return {**out, "alive": True, "reason": f"process {where} is alive"}
     if age is None or age > stale:
         told = "no heartbeat" if age is None else f"heartbeat {age:.0f} s old"
@@ -307,7 +339,8 @@ def read_pointer(folder: Path) -> tuple[dict | None, str | None]:
         raise CheckpointError(
             f"{ptr} names file {name!r}, which is not a checkpoint of this folder (only "
             f"chk_NNNNNNNN.npz inside checkpoints/ is read); remove {ptr.name} to resume from "
-            f"the newest checkpoint file whose checksum verifies")
+            f"the newest checkpoint file whose checksum verifies"
+        )
     if not (isinstance(meta["sha256"], str) and _HEX64.fullmatch(meta["sha256"])):
         return None, f"{ptr}: sha256 is not a SHA-256 digest"
     return meta, None
@@ -368,10 +401,21 @@ def find_checkpoint(folder: Path) -> dict:
     for name in sorted(names, key=checkpoint_step, reverse=True):
         data, why = verify(cdir / name, pointer)
         if data is not None:
-            return {"path": cdir / name, "data": data, "step": checkpoint_step(name),
-                    "pointer": pointer, "pointer_problem": problem, "rejected": rejected}
+            return {
+                "path": cdir / name,
+                "data": data,
+                "step": checkpoint_step(name),
+                "pointer": pointer,
+                "pointer_problem": problem,
+                "rejected": rejected,
+            }
         named = " named by latest.json" if pointer and pointer["file"] == name else ""
-        rejected.append({"file": name, "step": checkpoint_step(name),
-                         "reason": f"checkpoint {name}{named} {why}"})
+        rejected.append(
+            {
+                "file": name,
+                "step": checkpoint_step(name),
+                "reason": f"checkpoint {name}{named} {why}",
+            }
+        )
     detail = "; ".join([*([problem] if problem else []), *(r["reason"] for r in rejected)])
     raise CheckpointError(f"no checkpoint in {folder} verifies ({detail or 'none written'})")

@@ -57,18 +57,32 @@ _UNITS_COMMENT = (
 
 # name -> (units, long_name, comment or None)
 _FIELDS = {
-    "u": ("m s-1", "x velocity at cell centres, in units of L/T",
-          "mean of the two x faces of the cell (staggered grid)"),
-    "v": ("m s-1", "y velocity at cell centres, in units of L/T",
-          "mean of the two y faces of the cell (staggered grid)"),
-    "p": ("m2 s-2", "kinematic pressure (pressure/density) at cell centres, in units of (L/T)^2",
-          "at t - dt/2 (the projection's pressure of the last step); defined up to a "
-          "constant in a closed domain"),
-    "vorticity": ("s-1", "vorticity dv/dx - du/dy at cell centres, in units of 1/T",
-                  "mean of the four cell-corner values (centred differences at the corners)"),
-    "solid_fraction": ("1", "solid fraction of all immersed bodies (0 fluid, 1 solid)",
-                       "mean of the fractions on the four faces of the cell, at the "
-                       "snapshot's time"),
+    "u": (
+        "m s-1",
+        "x velocity at cell centres, in units of L/T",
+        "mean of the two x faces of the cell (staggered grid)",
+    ),
+    "v": (
+        "m s-1",
+        "y velocity at cell centres, in units of L/T",
+        "mean of the two y faces of the cell (staggered grid)",
+    ),
+    "p": (
+        "m2 s-2",
+        "kinematic pressure (pressure/density) at cell centres, in units of (L/T)^2",
+        "at t - dt/2 (the projection's pressure of the last step); defined up to a "
+        "constant in a closed domain",
+    ),
+    "vorticity": (
+        "s-1",
+        "vorticity dv/dx - du/dy at cell centres, in units of 1/T",
+        "mean of the four cell-corner values (centred differences at the corners)",
+    ),
+    "solid_fraction": (
+        "1",
+        "solid fraction of all immersed bodies (0 fluid, 1 solid)",
+        "mean of the fractions on the four faces of the cell, at the snapshot's time",
+    ),
 }
 
 
@@ -94,8 +108,14 @@ def _cell_centre_fields(solver, s) -> list[tuple[str, np.ndarray]]:
     return fields
 
 
-def write_snapshot(path: str | os.PathLike, solver, s, *, requested_time: float | None = None,
-                   case: str | None = None) -> Path:
+def write_snapshot(
+    path: str | os.PathLike,
+    solver,
+    s,
+    *,
+    requested_time: float | None = None,
+    case: str | None = None,
+) -> Path:
     """Write the fields of ``s`` at cell centres to a CF-1.8 NetCDF3 classic file.
 
     Parameters
@@ -211,14 +231,17 @@ def write_snapshot(path: str | os.PathLike, solver, s, *, requested_time: float 
             tv[:] = [t]
             tv.units = "s"  # no standard_name/axis: CF would then require "s since ..."
             tv.long_name = "time, in units of the reference time T = L/U (nondimensional)"
-            tv.comment = ("the exact time of the step this snapshot was taken at; the "
-                          "requested output time is the global attribute requested_time")
+            tv.comment = (
+                "the exact time of the step this snapshot was taken at; the "
+                "requested output time is the global attribute requested_time"
+            )
             for name, ax in (("y", g.y), ("x", g.x)):
                 var = nc.createVariable(name, "d", (name,))
                 var[:] = ax.centres
                 var.units = "m"
-                var.long_name = (f"{name} coordinate of the cell centres, in units of the "
-                                 f"reference length L")
+                var.long_name = (
+                    f"{name} coordinate of the cell centres, in units of the reference length L"
+                )
                 var.bounds = f"{name}_bounds"
                 bnd = nc.createVariable(f"{name}_bounds", "d", (name, "nv"))
                 bnd[:] = np.column_stack([ax.faces[:-1], ax.faces[1:]])

@@ -63,8 +63,15 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["BACKENDS", "get_backend", "set_backend", "numba_available", "get_threads",
-           "set_threads", "check_backend"]
+__all__ = [
+    "BACKENDS",
+    "get_backend",
+    "set_backend",
+    "numba_available",
+    "get_threads",
+    "set_threads",
+    "check_backend",
+]
 
 #: Backends a solver can use.
 BACKENDS = ("numpy", "numba")

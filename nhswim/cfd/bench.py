@@ -27,9 +27,15 @@ __all__ = ["bench_grid", "bench_step", "bench_ib", "memory_bandwidth", "BENCH_FO
 BENCH_FOIL = {
     "name": "foil",
     "shape": {"shape": "naca", "chord": 0.5, "thickness": 0.12, "leading_edge": -0.125},
-    "motion": {"kind": "harmonic", "position": [0.4, 0.0], "amplitude": [0.0, 0.1, 0.35],
-               "frequency": 1.0, "phase": [0.0, 0.0, math.pi / 2]},
-    "reference_length": 0.5, "reference_speed": 1.0,
+    "motion": {
+        "kind": "harmonic",
+        "position": [0.4, 0.0],
+        "amplitude": [0.0, 0.1, 0.35],
+        "frequency": 1.0,
+        "phase": [0.0, 0.0, math.pi / 2],
+    },
+    "reference_length": 0.5,
+    "reference_speed": 1.0,
 }
 
 #: Minimum memory traffic of a step, bytes per cell: the state (u, v, p and
@@ -53,8 +59,10 @@ def bench_grid(nx: int, ny: int, stretched: bool) -> Grid:
     geometric growth the fine cells call for is out of the grid's bounds.
     """
     if not MIN_BENCH_NX <= nx <= MAX_BENCH_N:
-        raise ValueError(f"nx = {nx} is not in the allowed range [{MIN_BENCH_NX}, {MAX_BENCH_N}] "
-                         "(x is always stretched)")
+        raise ValueError(
+            f"nx = {nx} is not in the allowed range [{MIN_BENCH_NX}, {MAX_BENCH_N}] "
+            "(x is always stretched)"
+        )
     lo, hi = (MIN_BENCH_NY_STRETCHED, MAX_BENCH_N) if stretched else (16, None)
     if ny < lo or (hi is not None and ny > hi):
         rng = f"[{lo}, {hi}]" if hi is not None else f"[{lo}, inf)"
@@ -83,9 +91,17 @@ def _solver(grid: Grid, method: str) -> tuple[Solver, object]:
     return s, st
 
 
-def bench_step(nx: int, ny: int, *, stretched: bool = False, steps: int = 10,
-               rounds: int = 3, baseline: bool = False, baseline_steps: int = 2,
-               backend: str | None = None) -> dict:
+def bench_step(
+    nx: int,
+    ny: int,
+    *,
+    stretched: bool = False,
+    steps: int = 10,
+    rounds: int = 3,
+    baseline: bool = False,
+    baseline_steps: int = 2,
+    backend: str | None = None,
+) -> dict:
     """Time the step of the solver (and optionally the spsolve baseline).
 
     Parameters
@@ -148,8 +164,13 @@ def bench_step(nx: int, ny: int, *, stretched: bool = False, steps: int = 10,
         if backend is not None:
             be.set_backend(backend)
         grid = bench_grid(nx, ny, stretched)
-        out = {"nx": nx, "ny": ny, "cells": grid.ncells, "stretched_y": bool(stretched),
-               "backend": be.get_backend()}
+        out = {
+            "nx": nx,
+            "ny": ny,
+            "cells": grid.ncells,
+            "stretched_y": bool(stretched),
+            "backend": be.get_backend(),
+        }
         out.update(_time_method(grid, "auto", steps, rounds))
         if baseline:
             b = _time_method(grid, "spsolve", baseline_steps)
@@ -178,9 +199,11 @@ def _time_method(grid: Grid, method: str, steps: int, rounds: int = 1) -> dict:
     cpu, wall, tm = best
     n = grid.ncells
     out = {
-        "pressure_solver": solver.poisson.name if solver.backend == "numpy" else
-        solver._fast.poisson.name,
-        "pressure_solver_description": solver.poisson.describe() if solver.backend == "numpy"
+        "pressure_solver": solver.poisson.name
+        if solver.backend == "numpy"
+        else solver._fast.poisson.name,
+        "pressure_solver_description": solver.poisson.describe()
+        if solver.backend == "numpy"
         else solver._fast.poisson.describe(),
         "convection_diffusion": (tm["explicit"] + tm["helmholtz"]) / steps,
         "helmholtz": tm["helmholtz"] / steps,
@@ -210,8 +233,15 @@ def _clocks() -> tuple[float, float]:
     return time.perf_counter(), time.process_time()
 
 
-def bench_ib(nx: int, ny: int, *, stretched: bool = True, steps: int = 5,
-             rounds: int = 3, backend: str | None = None) -> dict:
+def bench_ib(
+    nx: int,
+    ny: int,
+    *,
+    stretched: bool = True,
+    steps: int = 5,
+    rounds: int = 3,
+    backend: str | None = None,
+) -> dict:
     """Cost of the immersed boundary with one moving foil (``BENCH_FOIL``).
 
     The flow of :func:`bench_step` is stepped with and without the foil in
@@ -299,6 +329,7 @@ def bench_ib(nx: int, ny: int, *, stretched: bool = True, steps: int = 5,
             out = func(*args, **kwargs)
             acc[key] += np.subtract(_clocks(), c0)
             return out
+
         return wrapped
 
     ib.update = timed(ib.update, "fractions")  # called by the hook, once per step
@@ -326,16 +357,26 @@ def bench_ib(nx: int, ny: int, *, stretched: bool = True, steps: int = 5,
             if best[c] is None or per[c] < best[c][0]:
                 best[c] = (per[c], {k: v[c] / steps for k, v in acc.items()})
     p = ib.patches["foil"]
-    out = {"nx": nx, "ny": ny, "cells": grid.ncells, "stretched_y": bool(stretched),
-           "backend": solver.backend, "dt": dt,
-           "forced_faces": int(p["u"].i.size + p["v"].i.size)}
+    out = {
+        "nx": nx,
+        "ny": ny,
+        "cells": grid.ncells,
+        "stretched_y": bool(stretched),
+        "backend": solver.backend,
+        "dt": dt,
+        "forced_faces": int(p["u"].i.size + p["v"].i.size),
+    }
     for c, clock in enumerate(("wall", "cpu")):
         step, tm = best[c]
         ib_time = tm["hook"] + tm["loads"]
         out[clock] = {
-            "step_without_body": float(best_bare[c]), "step_with_body": float(step),
-            "fractions": tm["fractions"], "forcing": tm["hook"] - tm["fractions"],
-            "loads": tm["loads"], "ib": ib_time, "rest": step - ib_time,
+            "step_without_body": float(best_bare[c]),
+            "step_with_body": float(step),
+            "fractions": tm["fractions"],
+            "forcing": tm["hook"] - tm["fractions"],
+            "loads": tm["loads"],
+            "ib": ib_time,
+            "rest": step - ib_time,
             "hook_arguments": step - best_bare[c] - ib_time,
             "ib_fraction": ib_time / step,
             "overhead_fraction": (step - best_bare[c]) / step,

@@ -34,8 +34,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Shape", "Circle", "Annulus", "Plate", "NacaFoil", "Union", "Body", "naca_thickness",
-           "shape_from_dict"]
+__all__ = [
+    "Shape",
+    "Circle",
+    "Annulus",
+    "Plate",
+    "NacaFoil",
+    "Union",
+    "Body",
+    "naca_thickness",
+    "shape_from_dict",
+]
 
 
 def _positive(name: str, value: float, hi: float = math.inf) -> float:
@@ -222,8 +231,12 @@ class Annulus(Shape):
 
     def to_dict(self) -> dict:
         """JSON form."""
-        return {"shape": "annulus", "inner": self.inner, "outer": self.outer,
-                "centre": list(self.centre)}
+        return {
+            "shape": "annulus",
+            "inner": self.inner,
+            "outer": self.outer,
+            "centre": list(self.centre),
+        }
 
 
 @dataclass(frozen=True)
@@ -293,8 +306,12 @@ class Plate(Shape):
 
     def to_dict(self) -> dict:
         """JSON form."""
-        return {"shape": "plate", "length": self.length, "thickness": self.thickness,
-                "start": self.start}
+        return {
+            "shape": "plate",
+            "length": self.length,
+            "thickness": self.thickness,
+            "start": self.start,
+        }
 
 
 def naca_thickness(x: np.ndarray, t: float, closed: bool = True) -> np.ndarray:
@@ -347,8 +364,7 @@ def naca_thickness(x: np.ndarray, t: float, closed: bool = True) -> np.ndarray:
     """
     k = 0.1036 if closed else 0.1015
     x = np.clip(x, 0.0, 1.0)
-    return 5.0 * t * (0.2969 * np.sqrt(x) - 0.1260 * x - 0.3516 * x**2 + 0.2843 * x**3
-                      - k * x**4)
+    return 5.0 * t * (0.2969 * np.sqrt(x) - 0.1260 * x - 0.3516 * x**2 + 0.2843 * x**3 - k * x**4)
 
 
 @dataclass(frozen=True)
@@ -457,14 +473,22 @@ class NacaFoil(Shape):
             d = np.hypot(*(pts - a - s[:, None] * ab).T)
             best = np.minimum(best, d)
         xr = (pts[:, 0] - self.leading_edge) / self.chord
-        inside = (xr >= 0) & (xr <= 1) & (
-            np.abs(pts[:, 1]) < self.chord * naca_thickness(xr, self.thickness))
+        inside = (
+            (xr >= 0)
+            & (xr <= 1)
+            & (np.abs(pts[:, 1]) < self.chord * naca_thickness(xr, self.thickness))
+        )
         return np.where(inside, -best, best).reshape(np.shape(xi))
 
     def _raster(self):
         if not self._table:
-            object.__setattr__(self, "_table", _naca_table(
-                self.chord, self.thickness, self.leading_edge, self.margin, int(self.raster)))
+            object.__setattr__(
+                self,
+                "_table",
+                _naca_table(
+                    self.chord, self.thickness, self.leading_edge, self.margin, int(self.raster)
+                ),
+            )
         return self._table
 
     def sdf(self, xi, eta):
@@ -481,8 +505,9 @@ class NacaFoil(Shape):
             i = np.minimum(gx.astype(np.intp), nx - 2)
             j = np.minimum(gy.astype(np.intp), ny - 2)
             tx, ty = gx - i, gy - j
-            out[inside] = ((1 - tx) * ((1 - ty) * tab[i, j] + ty * tab[i, j + 1])
-                           + tx * ((1 - ty) * tab[i + 1, j] + ty * tab[i + 1, j + 1]))
+            out[inside] = (1 - tx) * ((1 - ty) * tab[i, j] + ty * tab[i, j + 1]) + tx * (
+                (1 - ty) * tab[i + 1, j] + ty * tab[i + 1, j + 1]
+            )
         if not inside.all():
             o = ~inside
             b = self.bounds()
@@ -505,9 +530,14 @@ class NacaFoil(Shape):
 
     def to_dict(self) -> dict:
         """JSON form."""
-        return {"shape": "naca", "chord": self.chord, "thickness": self.thickness,
-                "leading_edge": self.leading_edge, "margin": self.margin,
-                "raster": int(self.raster)}
+        return {
+            "shape": "naca",
+            "chord": self.chord,
+            "thickness": self.thickness,
+            "leading_edge": self.leading_edge,
+            "margin": self.margin,
+            "raster": int(self.raster),
+        }
 
 
 @dataclass(frozen=True)
@@ -596,14 +626,19 @@ class Union(Shape):
 
     def to_dict(self) -> dict:
         """JSON form."""
-        return {"shape": "union", "parts": [
-            {"part": shape.to_dict(), "offset": list(off), "angle": ang}
-            for shape, off, ang in self.parts]}
+        return {
+            "shape": "union",
+            "parts": [
+                {"part": shape.to_dict(), "offset": list(off), "angle": ang}
+                for shape, off, ang in self.parts
+            ],
+        }
 
 
 @functools.lru_cache(maxsize=16)
-def _naca_table(chord: float, thickness: float, leading_edge: float, margin: float,
-                raster: int) -> tuple:
+def _naca_table(
+    chord: float, thickness: float, leading_edge: float, margin: float, raster: int
+) -> tuple:
     """Exact signed distance of a foil on a raster (cached: foils are often rebuilt alike)."""
     foil = NacaFoil(chord, thickness, leading_edge, margin, raster)
     h = chord / raster
@@ -615,8 +650,8 @@ def _naca_table(chord: float, thickness: float, leading_edge: float, margin: flo
     ys = y0 + h * np.arange(ny)
     tab = np.empty((nx, ny))
     for lo in range(0, nx, 256):  # bounded memory
-        X, Y = np.meshgrid(xs[lo:lo + 256], ys, indexing="ij")
-        tab[lo:lo + 256] = foil.exact_sdf(X, Y)
+        X, Y = np.meshgrid(xs[lo : lo + 256], ys, indexing="ij")
+        tab[lo : lo + 256] = foil.exact_sdf(X, Y)
     tab.setflags(write=False)
     return (x0, y0, h, tab)
 
@@ -672,8 +707,11 @@ def shape_from_dict(d: dict) -> Shape:
     if kind == "naca":
         return NacaFoil(**args)
     if kind == "union":
-        return Union(tuple((shape_from_dict(p["part"]), tuple(p["offset"]), p["angle"])
-                           for p in args["parts"]))
+        return Union(
+            tuple(
+                (shape_from_dict(p["part"]), tuple(p["offset"]), p["angle"]) for p in args["parts"]
+            )
+        )
     raise ValueError(f"shape = {kind!r} is not one of circle, annulus, plate, naca, union")
 
 

@@ -65,8 +65,16 @@ from nhswim.cfd.ibm import BodyLoad
 from nhswim.cfd.motion import DOFS, FreeMotion, Kinematics, Motion, PrescribedMotion
 from nhswim.cfd.solver import FlowState, Solver
 
-__all__ = ["MOTION_KINDS", "motion_config", "motion_from_config", "body_config",
-           "bodies_config", "body_from_config", "coupling_config", "ImmersedCase"]
+__all__ = [
+    "MOTION_KINDS",
+    "motion_config",
+    "motion_from_config",
+    "body_config",
+    "bodies_config",
+    "body_from_config",
+    "coupling_config",
+    "ImmersedCase",
+]
 
 MOTION_KINDS = ("fixed", "towed", "harmonic", "rotating", "spin_pulse", "free")
 
@@ -77,13 +85,21 @@ _PRESCRIBED_KEYS = {
     "rotating": {"omega": 0.0},
     "spin_pulse": {"omega": 0.0, "start": 0.0, "duration": 1.0},
 }
-_FREE_KEYS = {"mass": None, "inertia": None, "free": ["x", "y"], "velocity": [0.0, 0.0],
-              "omega": 0.0, "external_force": [0.0, 0.0], "external_moment": 0.0,
-              "base": None}
+_FREE_KEYS = {
+    "mass": None,
+    "inertia": None,
+    "free": ["x", "y"],
+    "velocity": [0.0, 0.0],
+    "omega": 0.0,
+    "external_force": [0.0, 0.0],
+    "external_moment": 0.0,
+    "base": None,
+}
 
 
-def _number(where: str, v, lo: float = -math.inf, hi: float = math.inf,
-            open_lo: bool = False) -> float:
+def _number(
+    where: str, v, lo: float = -math.inf, hi: float = math.inf, open_lo: bool = False
+) -> float:
     try:
         x = float(v)
     except (TypeError, ValueError):
@@ -148,12 +164,17 @@ def motion_config(d: dict | None, where: str = "motion") -> dict:
     kind = d.pop("kind", None)
     if kind not in MOTION_KINDS:
         raise ValueError(f"{where}.kind = {kind!r} is not one of {MOTION_KINDS}")
-    defaults = {"position": [0.0, 0.0], "theta": 0.0,
-                **copy.deepcopy(_FREE_KEYS if kind == "free" else _PRESCRIBED_KEYS[kind])}
+    defaults = {
+        "position": [0.0, 0.0],
+        "theta": 0.0,
+        **copy.deepcopy(_FREE_KEYS if kind == "free" else _PRESCRIBED_KEYS[kind]),
+    }
     unknown = set(d) - set(defaults)
     if unknown:
-        raise ValueError(f"{where}: keys {sorted(unknown)} are not valid for kind {kind!r}; "
-                         f"valid: {sorted(defaults)}")
+        raise ValueError(
+            f"{where}: keys {sorted(unknown)} are not valid for kind {kind!r}; "
+            f"valid: {sorted(defaults)}"
+        )
     out = {"kind": kind, **defaults, **d}
     out["position"] = _vector(f"{where}.position", out["position"], 2)
     out["theta"] = _number(f"{where}.theta", out["theta"])
@@ -175,8 +196,12 @@ def motion_config(d: dict | None, where: str = "motion") -> dict:
         out["duration"] = _number(f"{where}.duration", out["duration"], 0.0, open_lo=True)
     elif kind == "free":
         free = out["free"]
-        if (not isinstance(free, list | tuple) or not free
-                or any(f not in DOFS for f in free) or len(set(free)) != len(free)):
+        if (
+            not isinstance(free, list | tuple)
+            or not free
+            or any(f not in DOFS for f in free)
+            or len(set(free)) != len(free)
+        ):
             raise ValueError(f"{where}.free = {free!r} is not a non-empty subset of {list(DOFS)}")
         out["free"] = [f for f in DOFS if f in free]
         for name, needed in (("mass", {"x", "y"} & set(free)), ("inertia", "theta" in free)):
@@ -214,12 +239,17 @@ def _prescribed(d: dict) -> PrescribedMotion:
         return PrescribedMotion(x0, y0, th0)
     if kind == "towed":
         u, v = d["velocity"]
-        return PrescribedMotion(lambda t: x0 + u * t, lambda t: y0 + v * t, th0,
-                                rates=lambda t: (u, v, 0.0, 0.0, 0.0, 0.0))
+        return PrescribedMotion(
+            lambda t: x0 + u * t,
+            lambda t: y0 + v * t,
+            th0,
+            rates=lambda t: (u, v, 0.0, 0.0, 0.0, 0.0),
+        )
     if kind == "rotating":
         w = d["omega"]
-        return PrescribedMotion(x0, y0, lambda t: th0 + w * t,
-                                rates=lambda t: (0.0, 0.0, w, 0.0, 0.0, 0.0))
+        return PrescribedMotion(
+            x0, y0, lambda t: th0 + w * t, rates=lambda t: (0.0, 0.0, w, 0.0, 0.0, 0.0)
+        )
     if kind == "spin_pulse":
         w, t0, dur = d["omega"], d["start"], d["duration"]
 
@@ -234,13 +264,23 @@ def _prescribed(d: dict) -> PrescribedMotion:
             p = phase(t)
             if not 0.0 < p < 1.0:
                 return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-            return (0.0, 0.0, w * math.sin(math.pi * p) ** 2, 0.0, 0.0,
-                    w * math.pi / dur * math.sin(2.0 * math.pi * p))
+            return (
+                0.0,
+                0.0,
+                w * math.sin(math.pi * p) ** 2,
+                0.0,
+                0.0,
+                w * math.pi / dur * math.sin(2.0 * math.pi * p),
+            )
 
         return PrescribedMotion(x0, y0, theta, rates=rates)
     # harmonic
-    parts = [_harmonic(q0, a, f, ph) for q0, a, f, ph in
-             zip((x0, y0, th0), d["amplitude"], d["frequency"], d["phase"], strict=True)]
+    parts = [
+        _harmonic(q0, a, f, ph)
+        for q0, a, f, ph in zip(
+            (x0, y0, th0), d["amplitude"], d["frequency"], d["phase"], strict=True
+        )
+    ]
 
     def rates(t: float) -> tuple:
         (u, ax), (v, ay), (w, al) = (r(t) for _, r in parts)
@@ -295,12 +335,18 @@ def motion_from_config(d: dict) -> Motion:
     d = motion_config(d)
     if d["kind"] != "free":
         return _prescribed(d)
-    return FreeMotion(mass=d["mass"], inertia=d["inertia"], free=tuple(d["free"]),
-                      position=tuple(d["position"]), theta=d["theta"],
-                      velocity=tuple(d["velocity"]), omega=d["omega"],
-                      base=None if d["base"] is None else _prescribed(d["base"]),
-                      external_force=tuple(d["external_force"]),
-                      external_moment=d["external_moment"])
+    return FreeMotion(
+        mass=d["mass"],
+        inertia=d["inertia"],
+        free=tuple(d["free"]),
+        position=tuple(d["position"]),
+        theta=d["theta"],
+        velocity=tuple(d["velocity"]),
+        omega=d["omega"],
+        base=None if d["base"] is None else _prescribed(d["base"]),
+        external_force=tuple(d["external_force"]),
+        external_moment=d["external_moment"],
+    )
 
 
 def body_config(d: dict, where: str = "bodies[0]") -> dict:
@@ -364,10 +410,13 @@ def body_config(d: dict, where: str = "bodies[0]") -> dict:
         shape = shape_from_dict(dict(d["shape"])).to_dict()
     except (KeyError, TypeError) as exc:
         raise ValueError(f"{where}.shape = {d['shape']!r} is incomplete ({exc})") from None
-    out = {"name": name, "shape": shape,
-           "motion": motion_config(d.get("motion"), f"{where}.motion"),
-           "reference_length": d.get("reference_length"),
-           "reference_speed": d.get("reference_speed")}
+    out = {
+        "name": name,
+        "shape": shape,
+        "motion": motion_config(d.get("motion"), f"{where}.motion"),
+        "reference_length": d.get("reference_length"),
+        "reference_speed": d.get("reference_speed"),
+    }
     refs = [out["reference_length"], out["reference_speed"]]
     if (refs[0] is None) != (refs[1] is None):
         raise ValueError(f"{where}: give both reference_length and reference_speed or neither")
@@ -552,12 +601,17 @@ class ImmersedCase:
     ['free', 'iterations', 'loads']
     """
 
-    def __init__(self, solver: Solver, bodies: list[dict], *, coupling=None,
-                 width: float = 1.0) -> None:
+    def __init__(
+        self, solver: Solver, bodies: list[dict], *, coupling=None, width: float = 1.0
+    ) -> None:
         self.solver = solver
         self.specs = bodies_config(bodies)
-        self.flow = ImmersedFlow(solver, [body_from_config(b) for b in self.specs],
-                                 coupling=coupling_config(coupling), width=width)
+        self.flow = ImmersedFlow(
+            solver,
+            [body_from_config(b) for b in self.specs],
+            coupling=coupling_config(coupling),
+            width=width,
+        )
 
     def __getattr__(self, name: str):
         if name in ("solver", "flow", "specs"):  # not yet set: avoid recursion
@@ -626,21 +680,33 @@ class ImmersedCase:
         it for the next step); ``free``: :meth:`FreeMotion.state_dict` of
         every free body; ``iterations``: coupling iterations of the last step.
         """
-        loads = {n: {"fx": ld.fx, "fy": ld.fy, "moment": ld.moment, "about": list(ld.about),
-                     "t": ld.t} for n, ld in self.flow.loads.items()}
-        free = {b.name: b.motion.state_dict() for b in self.bodies
-                if isinstance(b.motion, FreeMotion)}
+        loads = {
+            n: {"fx": ld.fx, "fy": ld.fy, "moment": ld.moment, "about": list(ld.about), "t": ld.t}
+            for n, ld in self.flow.loads.items()
+        }
+        free = {
+            b.name: b.motion.state_dict() for b in self.bodies if isinstance(b.motion, FreeMotion)
+        }
         return {"loads": loads, "free": free, "iterations": int(self.flow.iterations)}
 
     def load_state(self, d: dict) -> None:
         """Restore what :meth:`state_dict` wrote."""
         names = {b.name for b in self.bodies}
         if set(d.get("loads", {})) - names or set(d.get("free", {})) - names:
-            raise ValueError(f"checkpoint body state names {sorted(d.get('loads', {}))} do not "
-                             f"match the case's bodies {sorted(names)}")
-        self.flow.loads = {n: BodyLoad(float(v["fx"]), float(v["fy"]), float(v["moment"]),
-                                       (float(v["about"][0]), float(v["about"][1])),
-                                       float(v["t"])) for n, v in d.get("loads", {}).items()}
+            raise ValueError(
+                f"checkpoint body state names {sorted(d.get('loads', {}))} do not "
+                f"match the case's bodies {sorted(names)}"
+            )
+        self.flow.loads = {
+            n: BodyLoad(
+                float(v["fx"]),
+                float(v["fy"]),
+                float(v["moment"]),
+                (float(v["about"][0]), float(v["about"][1])),
+                float(v["t"]),
+            )
+            for n, v in d.get("loads", {}).items()
+        }
         for b in self.bodies:
             if isinstance(b.motion, FreeMotion):
                 if b.name not in d.get("free", {}):

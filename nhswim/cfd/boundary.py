@@ -258,8 +258,9 @@ class BoundaryConditions:
                 vp[row, 1:-1] = v[inner]
         return vp
 
-    def implicit_terms_u(self, op_x: Op1D, op_y: Op1D, u: np.ndarray, rhs: np.ndarray,
-                         beta: float) -> None:
+    def implicit_terms_u(
+        self, op_x: Op1D, op_y: Op1D, u: np.ndarray, rhs: np.ndarray, beta: float
+    ) -> None:
         """Add ``beta`` times the boundary part of the u Laplacian at the new time to ``rhs``.
 
         ``rhs`` holds the unknown faces only (``u[1:-1]``, or ``u[:-1]`` when
@@ -273,8 +274,9 @@ class BoundaryConditions:
         if self.north == "wall":
             rhs[:, -1] += beta * op_y.bc_coef[1] * self.wall_velocity[3]
 
-    def implicit_terms_v(self, op_x: Op1D, op_y: Op1D, v: np.ndarray, rhs: np.ndarray,
-                         beta: float) -> None:
+    def implicit_terms_v(
+        self, op_x: Op1D, op_y: Op1D, v: np.ndarray, rhs: np.ndarray, beta: float
+    ) -> None:
         """Add ``beta`` times the boundary part of the v Laplacian at the new time to ``rhs``."""
         if not self.periodic_y:
             rhs[:, 0] += beta * op_y.bc_coef[0] * v[:, 0]

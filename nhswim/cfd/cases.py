@@ -80,13 +80,25 @@ from nhswim.cfd.cylinder import CYLINDER_RESOLUTIONS, cylinder_grid
 from nhswim.cfd.grid import RESOLUTIONS, Grid, mapped_axis, slot_car_grid, uniform_axis
 from nhswim.cfd.solver import FlowState, Solver
 
-__all__ = ["CASES", "BODY_CASES", "case_config", "build_case", "taylor_green_exact",
-           "RUN_ONLY_KEYS"]
+__all__ = [
+    "CASES",
+    "BODY_CASES",
+    "case_config",
+    "build_case",
+    "taylor_green_exact",
+    "RUN_ONLY_KEYS",
+]
 
 #: Keys of a run configuration that are run control, not part of the case.
 RUN_ONLY_KEYS = frozenset(
-    {"series_every", "checkpoint_every", "snapshot_interval", "keep_checkpoints", "max_steps",
-     "series_parquet"}
+    {
+        "series_every",
+        "checkpoint_every",
+        "snapshot_interval",
+        "keep_checkpoints",
+        "max_steps",
+        "series_parquet",
+    }
 )
 
 #: Cases whose bodies are derived from their options (on the cylinder domain).
@@ -98,26 +110,66 @@ _DEFAULTS: dict[str, dict] = {
     "taylor-green": {"n": 32, "nu": 0.1, "t_end": 1.0, "stretch": 0.0},
     "taylor-green-box": {"n": 32, "nu": 0.1, "t_end": 1.0, "stretch": 0.3},
     "cavity": {"n": 64, "nu": 0.01, "t_end": 30.0, "stretch": 0.5},
-    "channel": {"n": 64, "nu": 0.002, "t_end": 6.0, "stretch": 0.0, "inflow": 1.0,
-                "inflow_amplitude": 0.3, "inflow_period": 2.0, "length": 4.0,
-                "inflow_history": None, "resolution": None, "bodies": None},
-    "cylinder": {"nu": 0.01, "t_end": 150.0, "resolution": "default", "inflow": 1.0,
-                 "kick": 0.25, "kick_start": 2.0, "kick_time": 2.0, "motion": None,
-                 "cfl": 0.5,
-                 **_BODY_OPTIONS},
-    "oscillating-cylinder": {"nu": 0.01, "t_end": 50.0, "resolution": "default", "kc": 5.0,
-                             "cfl": 0.5, **_BODY_OPTIONS},
-    "pitching-plate": {"nu": 0.01, "t_end": 20.0, "resolution": "default", "inflow": 1.0,
-                       "amplitude": 0.3, "frequency": 0.5, "pivot": 0.25, "thickness": 0.1,
-                       "cfl": 0.5, **_BODY_OPTIONS},
+    "channel": {
+        "n": 64,
+        "nu": 0.002,
+        "t_end": 6.0,
+        "stretch": 0.0,
+        "inflow": 1.0,
+        "inflow_amplitude": 0.3,
+        "inflow_period": 2.0,
+        "length": 4.0,
+        "inflow_history": None,
+        "resolution": None,
+        "bodies": None,
+    },
+    "cylinder": {
+        "nu": 0.01,
+        "t_end": 150.0,
+        "resolution": "default",
+        "inflow": 1.0,
+        "kick": 0.25,
+        "kick_start": 2.0,
+        "kick_time": 2.0,
+        "motion": None,
+        "cfl": 0.5,
+        **_BODY_OPTIONS,
+    },
+    "oscillating-cylinder": {
+        "nu": 0.01,
+        "t_end": 50.0,
+        "resolution": "default",
+        "kc": 5.0,
+        "cfl": 0.5,
+        **_BODY_OPTIONS,
+    },
+    "pitching-plate": {
+        "nu": 0.01,
+        "t_end": 20.0,
+        "resolution": "default",
+        "inflow": 1.0,
+        "amplitude": 0.3,
+        "frequency": 0.5,
+        "pivot": 0.25,
+        "thickness": 0.1,
+        "cfl": 0.5,
+        **_BODY_OPTIONS,
+    },
 }
 _COMMON = {"cfl": 0.4, "dt": None, "fourier": 1.0, "cfl_max": 1.5, "pressure_solver": "auto"}
 #: Allowed ranges of the numeric options of the body cases: (low, high, low open).
-_RANGES = {"inflow": (-10.0, 10.0, False), "kick": (0.0, 2.0, False),
-           "kick_start": (0.0, 1e3, False), "kick_time": (0.0, 50.0, True), "kc": (0.0, 50.0, True),
-           "amplitude": (0.0, math.pi / 2, False), "frequency": (0.0, 10.0, True),
-           "pivot": (0.0, 1.0, False), "thickness": (0.0, 0.5, True),
-           "ib_width": (0.5, 4.0, False)}
+_RANGES = {
+    "inflow": (-10.0, 10.0, False),
+    "kick": (0.0, 2.0, False),
+    "kick_start": (0.0, 1e3, False),
+    "kick_time": (0.0, 50.0, True),
+    "kc": (0.0, 50.0, True),
+    "amplitude": (0.0, math.pi / 2, False),
+    "frequency": (0.0, 10.0, True),
+    "pivot": (0.0, 1.0, False),
+    "thickness": (0.0, 0.5, True),
+    "ib_width": (0.5, 4.0, False),
+}
 
 
 def _check_range(key: str, value) -> float:
@@ -127,8 +179,10 @@ def _check_range(key: str, value) -> float:
     except (TypeError, ValueError):
         raise ValueError(f"{key} = {value!r} is not a number") from None
     if not (math.isfinite(v) and v <= hi and (v > lo if open_lo else v >= lo)):
-        raise ValueError(f"{key} = {value!r} is not in the allowed range "
-                         f"{'(' if open_lo else '['}{lo:g}, {hi:g}]")
+        raise ValueError(
+            f"{key} = {value!r} is not in the allowed range "
+            f"{'(' if open_lo else '['}{lo:g}, {hi:g}]"
+        )
     return v
 
 
@@ -137,12 +191,16 @@ def _check_resolution(res):
         res = int(res)
     if isinstance(res, str):
         if res not in CYLINDER_RESOLUTIONS:
-            raise ValueError(f"resolution = {res!r} is not one of {sorted(CYLINDER_RESOLUTIONS)} "
-                             f"or an integer number of cells per diameter in [8, 200]")
+            raise ValueError(
+                f"resolution = {res!r} is not one of {sorted(CYLINDER_RESOLUTIONS)} "
+                f"or an integer number of cells per diameter in [8, 200]"
+            )
         return res
     if not (isinstance(res, int | np.integer) and not isinstance(res, bool) and 8 <= res <= 200):
-        raise ValueError(f"resolution = {res!r} is not a name of {sorted(CYLINDER_RESOLUTIONS)} "
-                         f"or an integer number of cells per diameter in [8, 200]")
+        raise ValueError(
+            f"resolution = {res!r} is not a name of {sorted(CYLINDER_RESOLUTIONS)} "
+            f"or an integer number of cells per diameter in [8, 200]"
+        )
     return int(res)
 
 
@@ -154,18 +212,34 @@ def _derived_bodies(cfg: dict) -> list[dict]:
         motion = cfg["motion"]
         if motion is None:
             k = cfg["kick"]
-            motion = ({"kind": "spin_pulse", "omega": 2.0 * k, "start": cfg["kick_start"],
-                       "duration": cfg["kick_time"]} if k > 0 else {"kind": "fixed"})
+            motion = (
+                {
+                    "kind": "spin_pulse",
+                    "omega": 2.0 * k,
+                    "start": cfg["kick_start"],
+                    "duration": cfg["kick_time"],
+                }
+                if k > 0
+                else {"kind": "fixed"}
+            )
         return [{"name": "cylinder", "shape": Circle(0.5).to_dict(), "motion": motion, **ref}]
     if case == "oscillating-cylinder":
         kc = cfg["kc"]
-        motion = {"kind": "harmonic", "amplitude": [-kc / (2.0 * math.pi), 0.0, 0.0],
-                  "frequency": 1.0 / kc, "phase": [0.0, 0.0, 0.0]}
+        motion = {
+            "kind": "harmonic",
+            "amplitude": [-kc / (2.0 * math.pi), 0.0, 0.0],
+            "frequency": 1.0 / kc,
+            "phase": [0.0, 0.0, 0.0],
+        }
         return [{"name": "cylinder", "shape": Circle(0.5).to_dict(), "motion": motion, **ref}]
     t = cfg["thickness"]
     plate = Plate(1.0 - t, t, start=-cfg["pivot"] + 0.5 * t)
-    motion = {"kind": "harmonic", "amplitude": [0.0, 0.0, cfg["amplitude"]],
-              "frequency": cfg["frequency"], "phase": [0.0, 0.0, 0.0]}
+    motion = {
+        "kind": "harmonic",
+        "amplitude": [0.0, 0.0, cfg["amplitude"]],
+        "frequency": cfg["frequency"],
+        "phase": [0.0, 0.0, 0.0],
+    }
     return [{"name": "plate", "shape": plate.to_dict(), "motion": motion, **ref}]
 
 
@@ -189,14 +263,20 @@ def _body_options(cfg: dict, given: dict) -> None:
     if case == "cylinder" and cfg["motion"] is not None:
         cfg["motion"] = motion_config(cfg["motion"])
         if given.get("kick", 0.0):
-            raise ValueError("kick must be 0 when a motion is given (the start-up spin is "
-                             "part of the fixed cylinder only)")
+            raise ValueError(
+                "kick must be 0 when a motion is given (the start-up spin is "
+                "part of the fixed cylinder only)"
+            )
         cfg["kick"] = 0.0
     derived = json.loads(json.dumps(bodies_config(_derived_bodies(cfg))))
-    if given.get("bodies") is not None and json.loads(json.dumps(
-            bodies_config(given["bodies"]))) != derived:
-        raise ValueError(f"bodies of case {case!r} follow from its options and cannot be set "
-                         f"(use the case's options, or case 'channel' for bodies of your own)")
+    if (
+        given.get("bodies") is not None
+        and json.loads(json.dumps(bodies_config(given["bodies"]))) != derived
+    ):
+        raise ValueError(
+            f"bodies of case {case!r} follow from its options and cannot be set "
+            f"(use the case's options, or case 'channel' for bodies of your own)"
+        )
     cfg["bodies"] = derived
 
 
@@ -265,8 +345,10 @@ def case_config(case: str, **overrides) -> dict:
     if is_slotcar_case(case):
         return slotcar_config(case, **overrides)
     if case not in CASES:
-        raise ValueError(f"case = {case!r} is not one of {CASES} or a slot-car case of "
-                         f"Table 2 (nhswim.cfd.slotcar_cases.SLOTCAR_CASES)")
+        raise ValueError(
+            f"case = {case!r} is not one of {CASES} or a slot-car case of "
+            f"Table 2 (nhswim.cfd.slotcar_cases.SLOTCAR_CASES)"
+        )
     cfg = {"case": case, **copy.deepcopy(_COMMON), **copy.deepcopy(_DEFAULTS[case])}
     over = {k: v for k, v in overrides.items() if v is not None}
     if "re" in over:
@@ -301,8 +383,9 @@ def case_config(case: str, **overrides) -> dict:
                 raise ValueError("inflow_history must be a list of [t, U] pairs with increasing t")
             cfg["inflow_history"] = h.tolist()
         if cfg["resolution"] is not None and cfg["resolution"] not in RESOLUTIONS:
-            raise ValueError(f"resolution = {cfg['resolution']!r} is not one of "
-                             f"{sorted(RESOLUTIONS)}")
+            raise ValueError(
+                f"resolution = {cfg['resolution']!r} is not one of {sorted(RESOLUTIONS)}"
+            )
     if case == "channel" or case in BODY_CASES:
         _body_options(cfg, over)
     if not float(cfg["t_end"]) > 0:
@@ -378,8 +461,9 @@ def build_case(cfg: dict) -> tuple[Solver | ImmersedCase, FlowState]:
     """
     from nhswim.cfd.slotcar_run import build_slotcar, is_slotcar_case
 
-    cfg = case_config(cfg["case"], **{k: v for k, v in cfg.items()
-                                      if k != "case" and k not in RUN_ONLY_KEYS})
+    cfg = case_config(
+        cfg["case"], **{k: v for k, v in cfg.items() if k != "case" and k not in RUN_ONLY_KEYS}
+    )
     if is_slotcar_case(cfg["case"]):
         return build_slotcar(cfg)
     case, nu = cfg["case"], float(cfg["nu"])
@@ -404,8 +488,11 @@ def build_case(cfg: dict) -> tuple[Solver | ImmersedCase, FlowState]:
         else:
             grid = Grid(_axis(int(n * length), 0.0, length, 0.0), _axis(n, -0.5, 0.5, st))
         bc = BoundaryConditions("inflow", "outflow", "slip", "slip")
-        u0, amp, per = float(cfg["inflow"]), float(cfg["inflow_amplitude"]), float(
-            cfg["inflow_period"])
+        u0, amp, per = (
+            float(cfg["inflow"]),
+            float(cfg["inflow_amplitude"]),
+            float(cfg["inflow_period"]),
+        )
         if cfg["inflow_history"] is not None:
             hist = np.asarray(cfg["inflow_history"], dtype=float)
 
@@ -429,8 +516,9 @@ def build_case(cfg: dict) -> tuple[Solver | ImmersedCase, FlowState]:
     elif cfg["bodies"] is not None:  # channel with bodies: from the uniform stream
         u0 = solver.inflow_at(0.0)
         state = solver.state_from_functions(lambda x, y: u0 + 0 * x, lambda x, y: 0 * x)
-        return ImmersedCase(solver, cfg["bodies"], coupling=cfg["coupling"],
-                            width=cfg["ib_width"]), state
+        return ImmersedCase(
+            solver, cfg["bodies"], coupling=cfg["coupling"], width=cfg["ib_width"]
+        ), state
     else:
         x0 = 0.0 if cfg["resolution"] is not None else 0.8
         state = solver.state_from_functions(*_lamb_oseen(solver.inflow_at(0.0), x0, 0.0, 0.1))
@@ -440,11 +528,11 @@ def build_case(cfg: dict) -> tuple[Solver | ImmersedCase, FlowState]:
 def _build_body_case(cfg: dict, nu: float, opts: dict) -> tuple[ImmersedCase, FlowState]:
     """Stepper and initial state of a case of :data:`BODY_CASES` (cylinder domain)."""
     u0 = float(cfg.get("inflow", 0.0))
-    solver = Solver(cylinder_grid(cfg["resolution"]), BoundaryConditions(), nu, inflow=u0,
-                    **opts)
+    solver = Solver(cylinder_grid(cfg["resolution"]), BoundaryConditions(), nu, inflow=u0, **opts)
     state = solver.state_from_functions(lambda x, y: u0 + 0 * x, lambda x, y: 0 * x)
-    return ImmersedCase(solver, cfg["bodies"], coupling=cfg["coupling"],
-                        width=cfg["ib_width"]), state
+    return ImmersedCase(
+        solver, cfg["bodies"], coupling=cfg["coupling"], width=cfg["ib_width"]
+    ), state
 
 
 def _lamb_oseen(u0: float, xc: float, yc: float, r0: float, gamma: float = 0.5):

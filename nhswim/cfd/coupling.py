@@ -68,8 +68,16 @@ from nhswim.cfd.ibm import BodyLoad, ImmersedBoundary
 from nhswim.cfd.motion import FreeMotion
 from nhswim.cfd.solver import FlowState, Solver
 
-__all__ = ["ImmersedFlow", "ExplicitCoupling", "SubIterations", "CouplingError",
-           "COUPLINGS", "INTERIOR", "make_coupling", "aitken_iterate"]
+__all__ = [
+    "ImmersedFlow",
+    "ExplicitCoupling",
+    "SubIterations",
+    "CouplingError",
+    "COUPLINGS",
+    "INTERIOR",
+    "make_coupling",
+    "aitken_iterate",
+]
 
 #: Ways of taking the momentum of the fluid inside a body in its load.
 INTERIOR = ("fields", "rigid")
@@ -117,8 +125,10 @@ def _added_mass(value) -> tuple[float, float, float] | None:
     try:
         arr = np.broadcast_to(np.asarray(value, dtype=float), (3,))
     except (TypeError, ValueError):
-        raise ValueError(f"added_mass = {value!r} must be a number or three numbers "
-                         f"(m_x, m_y, J), each in [0, inf)") from None
+        raise ValueError(
+            f"added_mass = {value!r} must be a number or three numbers "
+            f"(m_x, m_y, J), each in [0, inf)"
+        ) from None
     if not np.all(np.isfinite(arr) & (arr >= 0)):
         raise ValueError(f"added_mass = {value!r} is not in the allowed range [0, inf)")
     return tuple(float(v) for v in arr)
@@ -255,15 +265,20 @@ class SubIterations:
 
     def to_dict(self) -> dict:
         """JSON form."""
-        return {"coupling": self.name, "tol": self.tol, "max_iter": self.max_iter,
-                "relaxation": self.relaxation}
+        return {
+            "coupling": self.name,
+            "tol": self.tol,
+            "max_iter": self.max_iter,
+            "relaxation": self.relaxation,
+        }
 
 
 COUPLINGS = ("explicit", "subiterations")
 
 
-def aitken_iterate(trial, a0: np.ndarray, w0: float, dt: float, options: SubIterations,
-                   t_new: float):
+def aitken_iterate(
+    trial, a0: np.ndarray, w0: float, dt: float, options: SubIterations, t_new: float
+):
     """Fixed-point iteration on accelerations with Aitken's dynamic relaxation.
 
     Parameters
@@ -312,7 +327,8 @@ def aitken_iterate(trial, a0: np.ndarray, w0: float, dt: float, options: SubIter
         r_old = r
     raise CouplingError(
         f"sub-iterations did not converge in {options.max_iter} iterations at t = {t_new:.6g} "
-        f"(|r| dt = {float(np.max(np.abs(r))) * dt:.3g} > tol = {options.tol:g})")
+        f"(|r| dt = {float(np.max(np.abs(r))) * dt:.3g} > tol = {options.tol:g})"
+    )
 
 
 def make_coupling(spec: dict | str | None):
@@ -440,8 +456,9 @@ class ImmersedFlow:
     (2.414214, 2.414214)
     """
 
-    def __init__(self, solver: Solver, bodies, *, coupling=None, width: float = 1.0,
-                 interior: str = "fields") -> None:
+    def __init__(
+        self, solver: Solver, bodies, *, coupling=None, width: float = 1.0, interior: str = "fields"
+    ) -> None:
         if solver.body_force is not None:
             raise ValueError("solver already has a body_force hook; pass a solver without one")
         if interior not in INTERIOR:
@@ -500,8 +517,9 @@ class ImmersedFlow:
         pu, pv = patches["u"], patches["v"]
         mu = pu.chi * pu.vol * u[pu.i, pu.j]
         mv = pv.chi * pv.vol * v[pv.i, pv.j]
-        return np.array([mu.sum(), mv.sum(),
-                         np.dot(pv.x - about[0], mv) - np.dot(pu.y - about[1], mu)])
+        return np.array(
+            [mu.sum(), mv.sum(), np.dot(pv.x - about[0], mv) - np.dot(pu.y - about[1], mu)]
+        )
 
     def _load(self, body: Body, old, u_old, v_old, s: FlowState, dt: float) -> BodyLoad:
         """Load on ``body`` over the step just taken from ``(u_old, v_old)`` to ``s``.
@@ -515,10 +533,13 @@ class ImmersedFlow:
         new = self.ib.patches[body.name]
         pu, pv = new["u"], new["v"]
         fu, fv = pu.force * pu.vol, pv.force * pv.vol
-        forcing = np.array([fu.sum(), fv.sum(),
-                            np.dot(pv.x - about[0], fv) - np.dot(pu.y - about[1], fu)])
-        rate = (self._momentum(new, s.u, s.v, about)
-                - self._momentum(old[body.name], u_old, v_old, about)) / dt
+        forcing = np.array(
+            [fu.sum(), fv.sum(), np.dot(pv.x - about[0], fv) - np.dot(pu.y - about[1], fu)]
+        )
+        rate = (
+            self._momentum(new, s.u, s.v, about)
+            - self._momentum(old[body.name], u_old, v_old, about)
+        ) / dt
         fx, fy, m = (float(c) for c in rate - forcing)
         return BodyLoad(fx, fy, m, about, float(s.t))
 
@@ -570,8 +591,11 @@ class ImmersedFlow:
                 acc = mo.accelerations(s.t, k, mo.fluid)
             else:
                 extra = np.asarray(ma) * mo.qddot
-                acc = np.where(mo.free, (mo.fluid + mo.external(s.t, k) + extra)
-                               / (mo.masses + np.asarray(ma)), 0.0)
+                acc = np.where(
+                    mo.free,
+                    (mo.fluid + mo.external(s.t, k) + extra) / (mo.masses + np.asarray(ma)),
+                    0.0,
+                )
             mo.set_trial(t_new, dt, acc)
         try:
             self._flow_step(s, dt)
@@ -596,12 +620,17 @@ class ImmersedFlow:
 
         def trial(a: np.ndarray):
             st = dataclasses.replace(saved)
-            kins = [b.motion.set_trial(t_new, dt, a[3 * j:3 * j + 3])
-                    for j, b in enumerate(self._free)]
+            kins = [
+                b.motion.set_trial(t_new, dt, a[3 * j : 3 * j + 3])
+                for j, b in enumerate(self._free)
+            ]
             self._flow_step(st, dt, old)
-            r = np.concatenate([
-                b.motion.accelerations(t_new, kins[j], self._vector(b)) - a[3 * j:3 * j + 3]
-                for j, b in enumerate(self._free)])
+            r = np.concatenate(
+                [
+                    b.motion.accelerations(t_new, kins[j], self._vector(b)) - a[3 * j : 3 * j + 3]
+                    for j, b in enumerate(self._free)
+                ]
+            )
             return r, st
 
         try:

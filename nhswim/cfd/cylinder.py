@@ -21,8 +21,13 @@ from nhswim.cfd.bodies import Body, Circle
 from nhswim.cfd.boundary import BoundaryConditions
 from nhswim.cfd.grid import Grid, stretched_axis
 
-__all__ = ["CYLINDER_RESOLUTIONS", "CYLINDER_DOMAIN", "CYLINDER_FINE", "cylinder_grid",
-           "cylinder_setup"]
+__all__ = [
+    "CYLINDER_RESOLUTIONS",
+    "CYLINDER_DOMAIN",
+    "CYLINDER_FINE",
+    "cylinder_grid",
+    "cylinder_setup",
+]
 
 #: ``(x0, x1, y0, y1)`` of the domain in diameters, cylinder centre at the origin.
 CYLINDER_DOMAIN = (-10.0, 30.0, -15.0, 15.0)
@@ -41,8 +46,12 @@ def _cells(lo: float, hi: float, flo: float, fhi: float, d: float, ratio: float)
     return int(n)
 
 
-def cylinder_grid(resolution: str | int = "default", *, ratio: float = 1.06,
-                  domain: tuple[float, float, float, float] | None = None) -> Grid:
+def cylinder_grid(
+    resolution: str | int = "default",
+    *,
+    ratio: float = 1.06,
+    domain: tuple[float, float, float, float] | None = None,
+) -> Grid:
     """Stretched grid of the cylinder domain.
 
     Parameters
@@ -96,14 +105,17 @@ def cylinder_grid(resolution: str | int = "default", *, ratio: float = 1.06,
     """
     if isinstance(resolution, str):
         if resolution not in CYLINDER_RESOLUTIONS:
-            raise ValueError(f"resolution = {resolution!r} is not one of "
-                             f"{sorted(CYLINDER_RESOLUTIONS)} or a number of cells per diameter")
+            raise ValueError(
+                f"resolution = {resolution!r} is not one of "
+                f"{sorted(CYLINDER_RESOLUTIONS)} or a number of cells per diameter"
+            )
         per_d = CYLINDER_RESOLUTIONS[resolution]
     else:
         per_d = resolution
     if not (isinstance(per_d, int) and 8 <= per_d <= 200):
-        raise ValueError(f"resolution = {resolution!r}: cells per diameter must be an integer "
-                         f"in [8, 200]")
+        raise ValueError(
+            f"resolution = {resolution!r}: cells per diameter must be an integer in [8, 200]"
+        )
     if not 1.0 < ratio <= 1.15:
         raise ValueError(f"ratio = {ratio!r} is not in the allowed range (1, 1.15]")
     d = 1.0 / per_d
@@ -116,9 +128,18 @@ def cylinder_grid(resolution: str | int = "default", *, ratio: float = 1.06,
     return Grid(stretched_axis(nx, x0, x1, fx0, fx1, d), stretched_axis(ny, y0, y1, fy0, fy1, d))
 
 
-def cylinder_setup(re: float, resolution: str | int = "default", *, motion=None,
-                   inflow: float = 1.0, coupling=None, width: float = 1.0, cfl: float = 0.5,
-                   domain: tuple[float, float, float, float] | None = None, **solver_options):
+def cylinder_setup(
+    re: float,
+    resolution: str | int = "default",
+    *,
+    motion=None,
+    inflow: float = 1.0,
+    coupling=None,
+    width: float = 1.0,
+    cfl: float = 0.5,
+    domain: tuple[float, float, float, float] | None = None,
+    **solver_options,
+):
     """Solver, flow with the cylinder, and initial state for the cylinder domain.
 
     Parameters
@@ -188,9 +209,11 @@ def cylinder_setup(re: float, resolution: str | int = "default", *, motion=None,
     if not (0 < re <= 1e4):
         raise ValueError(f"re = {re!r} is not in the allowed range (0, 1e4]")
     grid = cylinder_grid(resolution, domain=domain)
-    solver = Solver(grid, BoundaryConditions(), 1.0 / re, inflow=float(inflow), cfl=cfl,
-                    **solver_options)
-    flow = ImmersedFlow(solver, [Body(Circle(0.5), motion, name="cylinder")],
-                        coupling=coupling, width=width)
+    solver = Solver(
+        grid, BoundaryConditions(), 1.0 / re, inflow=float(inflow), cfl=cfl, **solver_options
+    )
+    flow = ImmersedFlow(
+        solver, [Body(Circle(0.5), motion, name="cylinder")], coupling=coupling, width=width
+    )
     state = solver.state_from_functions(lambda x, y: float(inflow) + 0 * x, lambda x, y: 0 * x)
     return solver, flow, state

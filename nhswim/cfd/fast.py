@@ -115,8 +115,11 @@ def fast_integrals(sv, s) -> tuple[float, float, float]:
     fp = _parts(sv)
     rows = np.empty((s.p.shape[0], 3))
     K.integrals(s.u, s.v, fp.inv_dx, fp.inv_dy, fp.area, rows)
-    return (float(0.5 * rows[:, 0].sum()), float(rows[:, 1].max()),
-            float(np.sqrt(rows[:, 2].max())))
+    return (
+        float(0.5 * rows[:, 0].sum()),
+        float(rows[:, 1].max()),
+        float(np.sqrt(rows[:, 2].max())),
+    )
 
 
 def fast_step(sv, s, dt: float, t0: tuple[float, float]):
@@ -141,8 +144,9 @@ def fast_step(sv, s, dt: float, t0: tuple[float, float]):
     uv = np.empty((nx + 1, ny + 1))
     K.corner_flux(up, vp, fp.wy_lo, fp.wy_hi, fp.wx_lo, fp.wx_hi, uv)
     c = -1.0 / beta
-    a1, a0 = (1.0, 0.0) if s.hu_prev is None else (
-        1.0 + 0.5 * dt / s.dt_prev, -0.5 * dt / s.dt_prev)
+    a1, a0 = (
+        (1.0, 0.0) if s.hu_prev is None else (1.0 + 0.5 * dt / s.dt_prev, -0.5 * dt / s.dt_prev)
+    )
     s1, s0, sg = -dt * a1 * c, -dt * a0 * c, -dt * c
     hook = sv.body_force is not None
     rhs_u, cu = np.empty_like(s.u), np.empty_like(s.u)
@@ -151,10 +155,46 @@ def fast_step(sv, s, dt: float, t0: tuple[float, float]):
     vhat = np.empty_like(s.v) if hook else _EMPTY
     hu = s.hu_prev if s.hu_prev is not None else s.u
     hv = s.hv_prev if s.hv_prev is not None else s.v
-    K.explicit_u(up, uv, s.u, hu, s.p, fp.inv_dx_ext, fp.inv_hx, fp.inv_hy, fp.inv_dy,
-                 s1, s0, c, sg, bc.periodic_x, beta, rhs_u, cu, uhat)
-    K.explicit_v(vp, uv, s.v, hv, s.p, fp.inv_hx, fp.inv_dx, fp.inv_dy_ext, fp.inv_hy,
-                 s1, s0, c, sg, bc.periodic_y, beta, rhs_v, cv, vhat)
+    K.explicit_u(
+        up,
+        uv,
+        s.u,
+        hu,
+        s.p,
+        fp.inv_dx_ext,
+        fp.inv_hx,
+        fp.inv_hy,
+        fp.inv_dy,
+        s1,
+        s0,
+        c,
+        sg,
+        bc.periodic_x,
+        beta,
+        rhs_u,
+        cu,
+        uhat,
+    )
+    K.explicit_v(
+        vp,
+        uv,
+        s.v,
+        hv,
+        s.p,
+        fp.inv_hx,
+        fp.inv_dx,
+        fp.inv_dy_ext,
+        fp.inv_hy,
+        s1,
+        s0,
+        c,
+        sg,
+        bc.periodic_y,
+        beta,
+        rhs_v,
+        cv,
+        vhat,
+    )
     del up, vp, uv
     t1 = _clock()
 
@@ -214,8 +254,10 @@ def fast_step(sv, s, dt: float, t0: tuple[float, float]):
     i = int(np.argmax(rmax))
     cmax = float(rmax[i]) * dt
     t6 = _clock()
-    tm.add([t0, t1, t1b, t2, t3, t4, t5, t6],
-           ("explicit", "body", "rest", "helmholtz", "rest", "poisson", "rest"))
+    tm.add(
+        [t0, t1, t1b, t2, t3, t4, t5, t6],
+        ("explicit", "body", "rest", "helmholtz", "rest", "poisson", "rest"),
+    )
     if not math.isfinite(cmax):
         loc = (float(sv.grid.x.centres[i]), float(sv.grid.y.centres[int(rarg[i])]))
         raise CFDBlowUp(s.step, s.t, loc, "non-finite velocity")

@@ -42,8 +42,14 @@ from nhswim.cfd.backend import get_threads
 from nhswim.cfd.operators import Op1D
 from nhswim.cfd.poisson import _fft_friendly, make_solver
 
-__all__ = ["FastSeparableSolver", "make_fast_solver", "COST_NS", "mirror_symmetric",
-           "measure_costs", "transform_costs"]
+__all__ = [
+    "FastSeparableSolver",
+    "make_fast_solver",
+    "COST_NS",
+    "mirror_symmetric",
+    "measure_costs",
+    "transform_costs",
+]
 
 #: Estimated cost per unknown (ns) of the parts of a solve, single thread, on the
 #: 2-core development machine (measured with ``benchmarks/cfd_bench.py --costs``):
@@ -51,11 +57,13 @@ __all__ = ["FastSeparableSolver", "make_fast_solver", "COST_NS", "mirror_symmetr
 #: per ``log2(n)``, ``fft_slow`` the factor for lengths with a prime factor
 #: above 13, ``pass`` one streaming pass (copy, fold), ``thomas`` both sweeps,
 #: ``jacobi`` one sweep.
-COST_NS = {"fma": 0.032, "fft": 0.39, "fft_slow": 5.0, "pass": 0.5, "thomas": 1.7,
-           "jacobi": 1.0}
+COST_NS = {"fma": 0.032, "fft": 0.39, "fft_slow": 5.0, "pass": 0.5, "thomas": 1.7, "jacobi": 1.0}
 
-_FFT = {"dct2": (sfft.dct, sfft.idct, 2), "dst2": (sfft.dst, sfft.idst, 2),
-        "dst1": (sfft.dst, sfft.idst, 1)}
+_FFT = {
+    "dct2": (sfft.dct, sfft.idct, 2),
+    "dst2": (sfft.dst, sfft.idst, 2),
+    "dst1": (sfft.dst, sfft.idst, 1),
+}
 
 
 def apply_threads() -> int:
@@ -112,9 +120,11 @@ def mirror_symmetric(op: Op1D, rtol: float = 1e-11) -> bool:
         return False
     w = op.weights
     scale = float(np.max(np.abs(op.diag)))
-    return bool(np.allclose(w, w[::-1], rtol=rtol, atol=0.0)
-                and np.allclose(op.diag, op.diag[::-1], rtol=0.0, atol=rtol * scale)
-                and np.allclose(op.lower[1:], op.upper[:-1][::-1], rtol=0.0, atol=rtol * scale))
+    return bool(
+        np.allclose(w, w[::-1], rtol=rtol, atol=0.0)
+        and np.allclose(op.diag, op.diag[::-1], rtol=0.0, atol=rtol * scale)
+        and np.allclose(op.lower[1:], op.upper[:-1][::-1], rtol=0.0, atol=rtol * scale)
+    )
 
 
 def _sym_matrix(op: Op1D) -> tuple[np.ndarray, np.ndarray]:
@@ -180,16 +190,16 @@ class _EigTransform:
         e = np.empty((n0, self.me))
         o = np.empty((n0, self.m))
         K.fold(np.ascontiguousarray(a), self.m, self.odd, e, o)
-        out[:, :self.me] = e @ self.fwd_e
-        out[:, self.me:] = o @ self.fwd_o
+        out[:, : self.me] = e @ self.fwd_e
+        out[:, self.me :] = o @ self.fwd_o
 
     def inverse(self, d: np.ndarray, out: np.ndarray) -> None:
         """``out = inverse transform of d`` along the last axis (``out`` contiguous)."""
         if not self.split:
             np.matmul(d, self.inv, out=out)
             return
-        ye = d[:, :self.me] @ self.inv_e
-        yo = d[:, self.me:] @ self.inv_o
+        ye = d[:, : self.me] @ self.inv_e
+        yo = d[:, self.me :] @ self.inv_o
         K.unfold(ye, yo, self.m, self.odd, out)
 
 
@@ -220,8 +230,16 @@ class FastSeparableSolver:
         Estimated ns per unknown of each candidate (``"<kind>/<axis>"``, ``"jacobi"``).
     """
 
-    def __init__(self, opx: Op1D, opy: Op1D, shift: float = 0.0, *, force_eig: bool = False,
-                 allow_jacobi: bool = True, choice: str | None = None) -> None:
+    def __init__(
+        self,
+        opx: Op1D,
+        opy: Op1D,
+        shift: float = 0.0,
+        *,
+        force_eig: bool = False,
+        allow_jacobi: bool = True,
+        choice: str | None = None,
+    ) -> None:
         if opx.periodic and opy.periodic:
             raise ValueError("doubly periodic problems use nhswim.cfd.poisson")
         self.opx, self.opy = opx, opy
@@ -281,7 +299,8 @@ class FastSeparableSolver:
         if shift >= 0.0 or ox.periodic or oy.periodic:
             return None
         off = (np.abs(ox.lower) + np.abs(ox.upper))[:, None] + (
-            np.abs(oy.lower) + np.abs(oy.upper))[None, :]
+            np.abs(oy.lower) + np.abs(oy.upper)
+        )[None, :]
         dia = np.abs(ox.diag[:, None] + oy.diag[None, :] + shift)
         rho = float(np.max(off / dia))
         if not rho < 0.5:
@@ -301,8 +320,11 @@ class FastSeparableSolver:
         direct = min(v for k, v in self.costs.items() if k != "jacobi")
         if self.choice == "jacobi" and sweeps is None:
             raise ValueError("choice = 'jacobi' needs a contracting Jacobi iteration (shift < 0)")
-        if sweeps is not None and self.choice in (None, "jacobi") and (
-                self.choice == "jacobi" or sweeps * COST_NS["jacobi"] < direct):
+        if (
+            sweeps is not None
+            and self.choice in (None, "jacobi")
+            and (self.choice == "jacobi" or sweeps * COST_NS["jacobi"] < direct)
+        ):
             self._jac = sweeps
             ox, oy = self.opx, self.opy
             self._jop = (ox.lower, ox.diag, ox.upper, oy.lower, oy.diag, oy.upper)
@@ -357,8 +379,9 @@ class FastSeparableSolver:
         n_t, n_k = work.shape
         if self._tr is None:
             fwd, inv, typ = _FFT[self.kind]
-            d = np.ascontiguousarray(fwd(work, type=typ, axis=-1, norm="ortho",
-                                         workers=get_threads()))
+            d = np.ascontiguousarray(
+                fwd(work, type=typ, axis=-1, norm="ortho", workers=get_threads())
+            )
         else:
             d = np.empty((n_t, n_k))
             self._tr.forward(work, d)
@@ -386,9 +409,12 @@ class FastSeparableSolver:
         if self._jac is not None:
             return f"{self._jac} Jacobi sweeps (error below 2^-53 of the solution)"
         how = {"eig": "dense eigenvectors", "eig-sym": "dense even/odd eigenvectors"}.get(
-            self.kind, f"fast {self.kind.upper()}")
-        return (f"{how} along {ax[self.k_axis]}, compiled batched Thomas along "
-                f"{ax[self.t_axis]} (chosen by estimated cost)")
+            self.kind, f"fast {self.kind.upper()}"
+        )
+        return (
+            f"{how} along {ax[self.k_axis]}, compiled batched Thomas along "
+            f"{ax[self.t_axis]} (chosen by estimated cost)"
+        )
 
 
 class _Wrapped:
@@ -448,8 +474,10 @@ def measure_costs(n_t: int = 640, n_k: int = 625, repeats: int = 5) -> dict[str,
     threads = get_threads()
     tasks = {
         "fma": (lambda: np.matmul(a, q, out=out), n_k),
-        "fft": (lambda: sfft.dct(a, type=2, axis=-1, norm="ortho", workers=threads),
-                math.log2(n_k)),
+        "fft": (
+            lambda: sfft.dct(a, type=2, axis=-1, norm="ortho", workers=threads),
+            math.log2(n_k),
+        ),
         "pass": (lambda: np.copyto(out, a), 1.0),
         "thomas": (lambda: K.thomas(d, m, ibp, up, -1), 1.0),
         "jacobi": (lambda: K.jacobi(a, out, d, lx, dx, ux, ly, dy, uy, -50.0), 1.0),
@@ -490,8 +518,13 @@ def transform_costs(opx: Op1D, opy: Op1D, shift: float = 0.0, repeats: int = 5) 
             c0 = time.process_time()
             sol.solve(rhs, out)
             best = min(best, time.process_time() - c0)
-        rows.append({"choice": choice, "estimated_ns": est,
-                     "measured_ns": 1e9 * best / rhs.size,
-                     "chosen": choice == ("jacobi" if auto.name == "jacobi" else
-                                          f"{auto.kind}/{'xy'[auto.k_axis]}")})
+        rows.append(
+            {
+                "choice": choice,
+                "estimated_ns": est,
+                "measured_ns": 1e9 * best / rhs.size,
+                "chosen": choice
+                == ("jacobi" if auto.name == "jacobi" else f"{auto.kind}/{'xy'[auto.k_axis]}"),
+            }
+        )
     return rows

@@ -56,7 +56,7 @@ def _face_weights(dx: np.ndarray, k0: int, k1: int) -> np.ndarray:
     Interior faces get ``(dx[k-1] + dx[k]) / 2``, the two end faces the half
     cell inside the box, ``dx[k0] / 2`` and ``dx[k1-1] / 2``.
     """
-    w = 0.5 * (dx[k0 - 1:k1] + dx[k0:k1 + 1])
+    w = 0.5 * (dx[k0 - 1 : k1] + dx[k0 : k1 + 1])
     w[0] = 0.5 * dx[k0]
     w[-1] = 0.5 * dx[k1 - 1]
     return w
@@ -69,7 +69,8 @@ def _snap(axis, value: float, name: str) -> int:
         raise ValueError(
             f"box {name} = {value!r} snaps to face {k} at {axis.faces[k]:.6g}, which is not at "
             f"least 2 cells inside the domain [{axis.lo:.6g}, {axis.hi:.6g}] (allowed faces "
-            f"{axis.faces[2]:.6g} .. {axis.faces[-3]:.6g})")
+            f"{axis.faces[2]:.6g} .. {axis.faces[-3]:.6g})"
+        )
     return k
 
 
@@ -162,8 +163,13 @@ class ControlVolume:
     ['convective', 'pressure', 'unsteady', 'viscous']
     """
 
-    def __init__(self, flow: ImmersedFlow, box: tuple[float, float, float, float], *,
-                 about: tuple[float, float] = (0.0, 0.0)) -> None:
+    def __init__(
+        self,
+        flow: ImmersedFlow,
+        box: tuple[float, float, float, float],
+        *,
+        about: tuple[float, float] = (0.0, 0.0),
+    ) -> None:
         ib = getattr(flow, "ib", None)
         if not isinstance(ib, ImmersedBoundary):
             raise TypeError(f"flow must be an ImmersedFlow, got {type(flow).__name__}")
@@ -184,10 +190,16 @@ class ControlVolume:
         self.i0, self.i1 = _snap(gx, vals[0], "x0"), _snap(gx, vals[1], "x1")
         self.j0, self.j1 = _snap(gy, vals[2], "y0"), _snap(gy, vals[3], "y1")
         if self.i1 - self.i0 < 2 or self.j1 - self.j0 < 2:
-            raise ValueError(f"box = {box!r} snaps to fewer than 2 cells across "
-                             f"({self.i1 - self.i0} x {self.j1 - self.j0})")
-        self.box = (float(gx.faces[self.i0]), float(gx.faces[self.i1]),
-                    float(gy.faces[self.j0]), float(gy.faces[self.j1]))
+            raise ValueError(
+                f"box = {box!r} snaps to fewer than 2 cells across "
+                f"({self.i1 - self.i0} x {self.j1 - self.j0})"
+            )
+        self.box = (
+            float(gx.faces[self.i0]),
+            float(gx.faces[self.i1]),
+            float(gy.faces[self.j0]),
+            float(gy.faces[self.j1]),
+        )
         self._dx, self._dy = np.asarray(gx.widths), np.asarray(gy.widths)
         self._xf, self._xc = np.asarray(gx.faces), np.asarray(gx.centres)
         self._yf, self._yc = np.asarray(gy.faces), np.asarray(gy.centres)
@@ -208,13 +220,18 @@ class ControlVolume:
             bx0, bx1, by0, by1 = self.ib.band(b, t)
             if bx1 <= x0 or bx0 >= x1 or by1 <= y0 or by0 >= y1:
                 continue
-            for field_, ok in (("x0", bx0 >= x0), ("x1", bx1 <= x1), ("y0", by0 >= y0),
-                               ("y1", by1 <= y1)):
+            for field_, ok in (
+                ("x0", bx0 >= x0),
+                ("x1", bx1 <= x1),
+                ("y0", by0 >= y0),
+                ("y1", by1 <= y1),
+            ):
                 if not ok:
                     raise ValueError(
                         f"box {field_}: the box {self.box} cuts body {b.name!r} at t = {t:.6g}, "
                         f"whose grid bounds with the smoothing band are "
-                        f"({bx0:.6g}, {bx1:.6g}, {by0:.6g}, {by1:.6g}); enlarge the box")
+                        f"({bx0:.6g}, {bx1:.6g}, {by0:.6g}, {by1:.6g}); enlarge the box"
+                    )
             names.append(b.name)
         if not names:
             raise ValueError(f"box = {self.box} contains no body at t = {t:.6g}")
@@ -227,13 +244,17 @@ class ControlVolume:
         xa, ya = self.about
         wu = self._wxf[:, None] * self._dy[None, j0:j1]
         wv = self._dx[i0:i1, None] * self._wyf[None, :]
-        ub, vb = u[i0:i1 + 1, j0:j1], v[i0:i1, j0:j1 + 1]
-        out = np.array([
-            float((wu * ub).sum()),
-            float((wv * vb).sum()),
-            float((wv * vb).sum(axis=1) @ (self._xc[i0:i1] - xa)
-                  - (wu * ub).sum(axis=0) @ (self._yc[j0:j1] - ya)),
-        ])
+        ub, vb = u[i0 : i1 + 1, j0:j1], v[i0:i1, j0 : j1 + 1]
+        out = np.array(
+            [
+                float((wu * ub).sum()),
+                float((wv * vb).sum()),
+                float(
+                    (wv * vb).sum(axis=1) @ (self._xc[i0:i1] - xa)
+                    - (wu * ub).sum(axis=0) @ (self._yc[j0:j1] - ya)
+                ),
+            ]
+        )
         for name in self.bodies:
             pu, pv = patches[name]["u"], patches[name]["v"]
             mu = pu.chi * pu.vol * u[pu.i, pu.j]
@@ -267,11 +288,17 @@ class ControlVolume:
             fuu = dy[js] * (la * q0 + (1 - la) * q1)  # u-momentum flux, per sample
             tuu = dy[js] * 2.0 * nu * (la * d0 + (1 - la) * d1)
             # corners (ii, j), j = j0..j1: u interpolated in y, v in x
-            uy = lam_y[j0 - 1:j1] * u[ii, j0 - 1:j1] + (1 - lam_y[j0 - 1:j1]) * u[ii, jf]
+            uy = lam_y[j0 - 1 : j1] * u[ii, j0 - 1 : j1] + (1 - lam_y[j0 - 1 : j1]) * u[ii, jf]
             vx = la * v[ii - 1, jf] + (1 - la) * v[ii, jf]
             fuv = self._wyf * uy * vx  # v-momentum flux
-            tuv = self._wyf * nu * ((v[ii, jf] - v[ii - 1, jf]) / hx[ii - 1]
-                                    + (u[ii, jf] - u[ii, j0 - 1:j1]) / hy[j0 - 1:j1])
+            tuv = (
+                self._wyf
+                * nu
+                * (
+                    (v[ii, jf] - v[ii - 1, jf]) / hx[ii - 1]
+                    + (u[ii, jf] - u[ii, j0 - 1 : j1]) / hy[j0 - 1 : j1]
+                )
+            )
             xe = self._xf[ii] - xa
             conv += sign * np.array([fuu.sum(), fuv.sum(), xe * fuv.sum() - yc @ fuu])
             visc += sign * np.array([tuu.sum(), tuv.sum(), xe * tuv.sum() - yc @ tuu])
@@ -284,10 +311,16 @@ class ControlVolume:
             fvv = dx[is_] * (la * q0 + (1 - la) * q1)
             tvv = dx[is_] * 2.0 * nu * (la * d0 + (1 - la) * d1)
             uy = la * u[if_, jj - 1] + (1 - la) * u[if_, jj]
-            vx = lam_x[i0 - 1:i1] * v[i0 - 1:i1, jj] + (1 - lam_x[i0 - 1:i1]) * v[if_, jj]
+            vx = lam_x[i0 - 1 : i1] * v[i0 - 1 : i1, jj] + (1 - lam_x[i0 - 1 : i1]) * v[if_, jj]
             fuv = self._wxf * uy * vx  # u-momentum flux
-            tuv = self._wxf * nu * ((u[if_, jj] - u[if_, jj - 1]) / hy[jj - 1]
-                                    + (v[if_, jj] - v[i0 - 1:i1, jj]) / hx[i0 - 1:i1])
+            tuv = (
+                self._wxf
+                * nu
+                * (
+                    (u[if_, jj] - u[if_, jj - 1]) / hy[jj - 1]
+                    + (v[if_, jj] - v[i0 - 1 : i1, jj]) / hx[i0 - 1 : i1]
+                )
+            )
             ye = self._yf[jj] - ya
             conv += sign * np.array([fuv.sum(), fvv.sum(), xc @ fvv - ye * fuv.sum()])
             visc += sign * np.array([tuv.sum(), tvv.sum(), xc @ tvv - ye * tuv.sum()])
@@ -312,10 +345,15 @@ class ControlVolume:
         """The convection terms ``div(u u)`` summed over the box, ``(fx, fy, moment)``."""
         i0, i1, j0, j1 = self.i0, self.i1, self.j0, self.j1
         xa, ya = self.about
-        wu = self._wxf[:, None] * self._dy[None, j0:j1] * cu[i0:i1 + 1, j0:j1]
-        wv = self._dx[i0:i1, None] * self._wyf[None, :] * cv[i0:i1, j0:j1 + 1]
-        return np.array([wu.sum(), wv.sum(), wv.sum(axis=1) @ (self._xc[i0:i1] - xa)
-                         - wu.sum(axis=0) @ (self._yc[j0:j1] - ya)])
+        wu = self._wxf[:, None] * self._dy[None, j0:j1] * cu[i0 : i1 + 1, j0:j1]
+        wv = self._dx[i0:i1, None] * self._wyf[None, :] * cv[i0:i1, j0 : j1 + 1]
+        return np.array(
+            [
+                wu.sum(),
+                wv.sum(),
+                wv.sum(axis=1) @ (self._xc[i0:i1] - xa) - wu.sum(axis=0) @ (self._yc[j0:j1] - ya),
+            ]
+        )
 
     # ---- the balance over a step ---------------------------------------------------------
     def _fractions(self, t: float) -> dict[str, dict[str, Patch]]:
@@ -336,10 +374,16 @@ class ControlVolume:
         else:
             conv_old = self._volume_flux(s.hu_prev, s.hv_prev)
         self._prev_flux = (int(s.step), conv)
-        self._begun = {"step": int(s.step), "t": float(s.t), "dt_prev": float(s.dt_prev),
-                       "momentum": self._momentum(s.u, s.v, self._fractions(s.t)),
-                       "conv": conv, "conv_old": conv_old, "visc": visc,
-                       "bodies": list(self.bodies)}
+        self._begun = {
+            "step": int(s.step),
+            "t": float(s.t),
+            "dt_prev": float(s.dt_prev),
+            "momentum": self._momentum(s.u, s.v, self._fractions(s.t)),
+            "conv": conv,
+            "conv_old": conv_old,
+            "visc": visc,
+            "bodies": list(self.bodies),
+        }
 
     def end(self, s: FlowState) -> BodyLoad:
         """The control-volume load over the step just taken; call just after ``flow.step(s)``.
@@ -352,14 +396,18 @@ class ControlVolume:
         """
         b = self._begun
         if b is None or s.step != b["step"] + 1:
-            raise ValueError("end(s) needs begin(s) just before the one step taken "
-                             f"(state step = {s.step}, begin at "
-                             f"{None if b is None else b['step']})")
+            raise ValueError(
+                "end(s) needs begin(s) just before the one step taken "
+                f"(state step = {s.step}, begin at "
+                f"{None if b is None else b['step']})"
+            )
         self._begun = None
         names = self._inside(s.t)
         if names != b["bodies"]:
-            raise ValueError(f"box = {self.box}: the bodies inside changed over the step "
-                             f"({b['bodies']} -> {names})")
+            raise ValueError(
+                f"box = {self.box}: the bodies inside changed over the step "
+                f"({b['bodies']} -> {names})"
+            )
         dt = s.t - b["t"]
         if b["conv_old"] is None:
             conv = b["conv"]
@@ -391,8 +439,13 @@ class ControlVolume:
         self.flow.step(s, dt)
         cv = self.end(s)
         loads = [self.ib.load(n, self.about) for n in self.bodies]
-        ibl = BodyLoad(sum(x.fx for x in loads), sum(x.fy for x in loads),
-                       sum(x.moment for x in loads), self.about, float(s.t))
+        ibl = BodyLoad(
+            sum(x.fx for x in loads),
+            sum(x.fy for x in loads),
+            sum(x.moment for x in loads),
+            self.about,
+            float(s.t),
+        )
         return ibl, cv
 
 
@@ -486,8 +539,9 @@ def _check_forced(ib: ImmersedBoundary, name: str) -> None:
         raise TypeError(f"ib must be an ImmersedBoundary, got {type(ib).__name__}")
     if name not in ib.patches or ib.patches[name]["u"].force is None:
         known = sorted(ib.patches) or [b.name for b in ib.bodies]
-        raise ValueError(f"name = {name!r}: no forcing step has been taken for it "
-                         f"(bodies: {known})")
+        raise ValueError(
+            f"name = {name!r}: no forcing step has been taken for it (bodies: {known})"
+        )
 
 
 def _chord_loads(ib: ImmersedBoundary, name: str, origin, angle: float, s0: float, s1: float):
@@ -502,8 +556,13 @@ def _chord_loads(ib: ImmersedBoundary, name: str, origin, angle: float, s0: floa
     return s_f, ln, lt, (s_f >= s0) & (s_f <= s1)
 
 
-def centre_of_pressure(ib: ImmersedBoundary, name: str, origin: tuple[float, float],
-                       angle: float, s_range: tuple[float, float]) -> float:
+def centre_of_pressure(
+    ib: ImmersedBoundary,
+    name: str,
+    origin: tuple[float, float],
+    angle: float,
+    s_range: tuple[float, float],
+) -> float:
     """Centre of pressure ``L_cp`` (from ``origin`` along the chord) of the last step's load.
 
     The ``L_cp`` of :func:`chord_distribution` with ``edges`` spanning
@@ -575,8 +634,9 @@ def centre_of_pressure(ib: ImmersedBoundary, name: str, origin: tuple[float, flo
     return float(s_f[inside] @ ln[inside]) / F_n if F_n != 0.0 else math.nan
 
 
-def chord_distribution(ib: ImmersedBoundary, name: str, origin: tuple[float, float],
-                       angle: float, edges) -> ChordLoad:
+def chord_distribution(
+    ib: ImmersedBoundary, name: str, origin: tuple[float, float], angle: float, edges
+) -> ChordLoad:
     """Normal and tangential load of body ``name`` per unit length along a chord.
 
     Parameters
@@ -645,8 +705,10 @@ def chord_distribution(ib: ImmersedBoundary, name: str, origin: tuple[float, flo
     _check_forced(ib, name)
     e = np.asarray(edges, dtype=float)
     if e.ndim != 1 or e.size < 2 or not np.all(np.isfinite(e)) or not np.all(np.diff(e) > 0):
-        raise ValueError(f"edges must be a 1-D strictly increasing array of at least 2 finite "
-                         f"numbers, got {edges!r}")
+        raise ValueError(
+            f"edges must be a 1-D strictly increasing array of at least 2 finite "
+            f"numbers, got {edges!r}"
+        )
     a = float(angle)
     if not math.isfinite(a):
         raise ValueError(f"angle = {angle!r} is not a finite number")
@@ -658,7 +720,16 @@ def chord_distribution(ib: ImmersedBoundary, name: str, origin: tuple[float, flo
     moment = float(s_f[inside] @ ln[inside])
     L_cp = moment / F_n if F_n != 0.0 else math.nan
     out = ~inside
-    return ChordLoad(s=0.5 * (e[1:] + e[:-1]), edges=e, f_n=fn, f_t=ft, F_n=F_n, F_t=F_t,
-                     moment=moment, L_cp=L_cp, outside=int(out.sum()),
-                     outside_load=(float(ln[out].sum()), float(lt[out].sum())),
-                     t=float(ib.t))
+    return ChordLoad(
+        s=0.5 * (e[1:] + e[:-1]),
+        edges=e,
+        f_n=fn,
+        f_t=ft,
+        F_n=F_n,
+        F_t=F_t,
+        moment=moment,
+        L_cp=L_cp,
+        outside=int(out.sum()),
+        outside_load=(float(ln[out].sum()), float(lt[out].sum())),
+        t=float(ib.t),
+    )

@@ -310,8 +310,7 @@ class ImmersedBoundary:
     1.77
     """
 
-    def __init__(self, grid: Grid, bodies, *, width: float = 1.0,
-                 retraction: float = 0.0) -> None:
+    def __init__(self, grid: Grid, bodies, *, width: float = 1.0, retraction: float = 0.0) -> None:
         bodies = list(bodies)
         for b in bodies:
             if not isinstance(b, Body):
@@ -340,7 +339,8 @@ class ImmersedBoundary:
                 raise ValueError(
                     f"body {b.name!r}: shape margin = {self._margin[b.name]:.4g} is narrower than "
                     f"the smoothing half-width {h_min:.4g} (width x finest cell); build the "
-                    f"shape with margin >= {h_min:.4g}")
+                    f"shape with margin >= {h_min:.4g}"
+                )
         self.backend = get_backend()
         self.timers: dict = {}
         self.reset_timers()
@@ -417,7 +417,8 @@ class ImmersedBoundary:
         return ValueError(
             f"body {body.name!r} at t = {t:.6g}: shape margin = {self._margin[body.name]:.4g} "
             f"is narrower than the smoothing half-width {eps_max:.4g} of the faces "
-            f"it meets; build the shape with a larger margin (or refine the grid there)")
+            f"it meets; build the shape with a larger margin (or refine the grid there)"
+        )
 
     def _raster_band(self, body: Body, comp: str, k, block, pad: float, t: float):
         """``(i, j, chi, vol)`` of a tabulated foil's faces, by the compiled kernel."""
@@ -430,11 +431,33 @@ class ImmersedBoundary:
         ii, jj = np.empty(size, np.intp), np.empty(size, np.intp)
         chi, vol = np.empty(size), np.empty(size)
         box = np.asarray(body.shape.bounds(), float)
-        n, eps_max = raster_band(xs, ys, wx, wy, i0, i1, j0, j1, float(k.x), float(k.y),
-                                 math.cos(k.theta), math.sin(k.theta), box, float(pad),
-                                 float(rx0), float(ry0), float(rh), tab,
-                                 float(body.shape.margin), self.width, self.retraction,
-                                 ii, jj, chi, vol)
+        n, eps_max = raster_band(
+            xs,
+            ys,
+            wx,
+            wy,
+            i0,
+            i1,
+            j0,
+            j1,
+            float(k.x),
+            float(k.y),
+            math.cos(k.theta),
+            math.sin(k.theta),
+            box,
+            float(pad),
+            float(rx0),
+            float(ry0),
+            float(rh),
+            tab,
+            float(body.shape.margin),
+            self.width,
+            self.retraction,
+            ii,
+            jj,
+            chi,
+            vol,
+        )
         if eps_max > self._margin[body.name]:
             raise self._margin_error(body, t, eps_max)
         return ii[:n], jj[:n], chi[:n], vol[:n]
@@ -446,8 +469,16 @@ class ImmersedBoundary:
         c = 0 if comp == "u" else 1
         target = k.velocity(x, y)[c]
         accel = k.acceleration(x, y)[c]
-        return Patch(ii, jj, x, y, chi, vol, np.broadcast_to(target, x.shape).copy(),
-                     np.broadcast_to(accel, x.shape).copy())
+        return Patch(
+            ii,
+            jj,
+            x,
+            y,
+            chi,
+            vol,
+            np.broadcast_to(target, x.shape).copy(),
+            np.broadcast_to(accel, x.shape).copy(),
+        )
 
     def fractions(self, t: float) -> dict[str, dict[str, Patch]]:
         """Forced faces of every body at time ``t``, without storing them (no forcing)."""

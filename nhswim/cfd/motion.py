@@ -219,8 +219,15 @@ class PrescribedMotion(Motion):
     (-4.640966, -4.640966)
     """
 
-    def __init__(self, x: _Fun = 0.0, y: _Fun = 0.0, theta: _Fun = 0.0, *,
-                 rates: Callable[[float], tuple] | None = None, h: float = 1e-3) -> None:
+    def __init__(
+        self,
+        x: _Fun = 0.0,
+        y: _Fun = 0.0,
+        theta: _Fun = 0.0,
+        *,
+        rates: Callable[[float], tuple] | None = None,
+        h: float = 1e-3,
+    ) -> None:
         self._f = (_as_function("x", x), _as_function("y", y), _as_function("theta", theta))
         self._const = tuple(not callable(f) for f in (x, y, theta))
         self._rates = rates
@@ -234,8 +241,10 @@ class PrescribedMotion(Motion):
         if self._rates is not None:
             u, v, w, ax, ay, al = (float(r) for r in self._rates(t))
         else:
-            d = [(0.0, 0.0) if c else _derivatives(f, t, self.h)
-                 for f, c in zip(self._f, self._const, strict=True)]
+            d = [
+                (0.0, 0.0) if c else _derivatives(f, t, self.h)
+                for f, c in zip(self._f, self._const, strict=True)
+            ]
             (u, ax), (v, ay), (w, al) = d
         return Kinematics(q[0], q[1], q[2], u, v, w, ax, ay, al)
 
@@ -248,8 +257,9 @@ def _finite(name: str, value, size: int | None = None) -> np.ndarray:
         raise ValueError(f"{name} = {value!r} is not a number or a sequence of numbers") from None
     want = () if size is None else (size,)
     if arr.shape != want:
-        raise ValueError(f"{name} = {value!r} must be "
-                         f"{'a number' if size is None else f'{size} numbers'}")
+        raise ValueError(
+            f"{name} = {value!r} must be {'a number' if size is None else f'{size} numbers'}"
+        )
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} = {value!r} is not finite")
     return arr
@@ -344,14 +354,24 @@ class FreeMotion(Motion):
     [0.5, 0.0, 0.0]
     """
 
-    def __init__(self, *, mass: float | None = None, inertia: float | None = None,
-                 free: tuple[str, ...] = ("x", "y"), position=(0.0, 0.0), theta: float = 0.0,
-                 velocity=(0.0, 0.0), omega: float = 0.0,
-                 base: PrescribedMotion | None = None,
-                 external_force=(0.0, 0.0), external_moment=0.0) -> None:
+    def __init__(
+        self,
+        *,
+        mass: float | None = None,
+        inertia: float | None = None,
+        free: tuple[str, ...] = ("x", "y"),
+        position=(0.0, 0.0),
+        theta: float = 0.0,
+        velocity=(0.0, 0.0),
+        omega: float = 0.0,
+        base: PrescribedMotion | None = None,
+        external_force=(0.0, 0.0),
+        external_moment=0.0,
+    ) -> None:
         if isinstance(free, str):
-            raise ValueError(f"free = {free!r} must be a sequence of names from {DOFS}, "
-                             f"e.g. ({free!r},)")
+            raise ValueError(
+                f"free = {free!r} must be a sequence of names from {DOFS}, e.g. ({free!r},)"
+            )
         free = tuple(free)
         for d in free:
             if d not in DOFS:
@@ -370,8 +390,10 @@ class FreeMotion(Motion):
                 except (TypeError, ValueError):
                     ok = False
                 if not ok:
-                    raise ValueError(f"{name} = {val!r} is not in the allowed range (0, inf) "
-                                     f"(needed because {d!r} is free)")
+                    raise ValueError(
+                        f"{name} = {val!r} is not in the allowed range (0, inf) "
+                        f"(needed because {d!r} is free)"
+                    )
                 masses.append(float(val))
             else:
                 masses.append(math.inf)
@@ -480,9 +502,14 @@ class FreeMotion(Motion):
 
     def state_dict(self) -> dict:
         """The state as plain numbers (for checkpoints; floats round-trip exactly in JSON)."""
-        return {"t": float(self.t), "q": self.q.tolist(), "qdot": self.qdot.tolist(),
-                "qddot": self.qddot.tolist(), "fluid": self.fluid.tolist(),
-                "relaxation": self.relaxation}
+        return {
+            "t": float(self.t),
+            "q": self.q.tolist(),
+            "qdot": self.qdot.tolist(),
+            "qddot": self.qddot.tolist(),
+            "fluid": self.fluid.tolist(),
+            "relaxation": self.relaxation,
+        }
 
     def load_state(self, d: dict) -> None:
         """Restore a state written by :meth:`state_dict`.

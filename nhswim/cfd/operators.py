@@ -337,10 +337,20 @@ class GridMetrics:
         gx, gy = grid.x, grid.y
         self.dx = xp.asarray(gx.widths)[:, None]  # (nx, 1)
         self.dy = xp.asarray(gy.widths)[None, :]  # (1, ny)
-        dxe = np.concatenate([[gx.widths[-1 if gx.periodic else 0]], gx.widths,
-                              [gx.widths[0 if gx.periodic else -1]]])
-        dye = np.concatenate([[gy.widths[-1 if gy.periodic else 0]], gy.widths,
-                              [gy.widths[0 if gy.periodic else -1]]])
+        dxe = np.concatenate(
+            [
+                [gx.widths[-1 if gx.periodic else 0]],
+                gx.widths,
+                [gx.widths[0 if gx.periodic else -1]],
+            ]
+        )
+        dye = np.concatenate(
+            [
+                [gy.widths[-1 if gy.periodic else 0]],
+                gy.widths,
+                [gy.widths[0 if gy.periodic else -1]],
+            ]
+        )
         # widths of cells -1 .. n (extended), and distances between extended centres
         self.dx_ext = xp.asarray(dxe)[:, None]
         self.dy_ext = xp.asarray(dye)[None, :]
@@ -392,8 +402,9 @@ def gradient_y(m: GridMetrics, p: np.ndarray, periodic: bool) -> np.ndarray:
     return g
 
 
-def add_gradient_x(m: GridMetrics, p: np.ndarray, out: np.ndarray, scale: float,
-                   periodic: bool) -> None:
+def add_gradient_x(
+    m: GridMetrics, p: np.ndarray, out: np.ndarray, scale: float, periodic: bool
+) -> None:
     """``out += scale * dp/dx`` on the x faces that are unknowns (in place, no full temporary).
 
     The boundary faces are left alone unless the axis is periodic (then face 0,
@@ -407,8 +418,9 @@ def add_gradient_x(m: GridMetrics, p: np.ndarray, out: np.ndarray, scale: float,
         out[0] += scale * (p[0] - p[-1]) * m.inv_hx[0]
 
 
-def add_gradient_y(m: GridMetrics, p: np.ndarray, out: np.ndarray, scale: float,
-                   periodic: bool) -> None:
+def add_gradient_y(
+    m: GridMetrics, p: np.ndarray, out: np.ndarray, scale: float, periodic: bool
+) -> None:
     """``out += scale * dp/dy`` on the y faces that are unknowns (in place)."""
     g = xp.subtract(p[:, 1:], p[:, :-1])
     g *= m.inv_hy[:, 1:-1]
@@ -472,8 +484,9 @@ def corner_flux(m: GridMetrics, up: np.ndarray, vp: np.ndarray) -> np.ndarray:
     return uy
 
 
-def convection_u(m: GridMetrics, up: np.ndarray, vp: np.ndarray,
-                 uv: np.ndarray | None = None) -> np.ndarray:
+def convection_u(
+    m: GridMetrics, up: np.ndarray, vp: np.ndarray, uv: np.ndarray | None = None
+) -> np.ndarray:
     """Conservative convection ``d(uu)/dx + d(vu)/dy`` at all x faces.
 
     Central second order: ``u`` averaged to cell centres for ``uu``; ``u v``
@@ -489,8 +502,9 @@ def convection_u(m: GridMetrics, up: np.ndarray, vp: np.ndarray,
     return res
 
 
-def convection_v(m: GridMetrics, up: np.ndarray, vp: np.ndarray,
-                 uv: np.ndarray | None = None) -> np.ndarray:
+def convection_v(
+    m: GridMetrics, up: np.ndarray, vp: np.ndarray, uv: np.ndarray | None = None
+) -> np.ndarray:
     """Conservative convection ``d(uv)/dx + d(vv)/dy`` at all y faces."""
     vc = vp[1:-1, 1:] + vp[1:-1, :-1]  # 2 v at cells -1..ny in y
     vc *= vc

@@ -63,8 +63,7 @@ from nhswim.cfd.errors import CFDBlowUp, CFDError, CheckpointError
 from nhswim.cfd.slotcar_cases import SLOTCAR_CASES
 from nhswim.cfd.solver import FlowState, Solver
 
-__all__ = ["run_case", "resume", "run_status", "read_series", "write_snapshot",
-           "RUN_DEFAULTS"]
+__all__ = ["run_case", "resume", "run_status", "read_series", "write_snapshot", "RUN_DEFAULTS"]
 
 #: Run-control options (may differ between a run and its resume).
 RUN_DEFAULTS = {
@@ -77,8 +76,7 @@ RUN_DEFAULTS = {
 }
 # t_end and the steady-swim stopping rule of the slot car may change on resume: they
 # decide when a run stops, not how it evolves
-_RUN_KEYS = set(RUN_DEFAULTS) | {"t_end", "force_tol", "speed_tol", "steady_periods",
-                                 "min_periods"}
+_RUN_KEYS = set(RUN_DEFAULTS) | {"t_end", "force_tol", "speed_tol", "steady_periods", "min_periods"}
 
 
 _atomic_write, _write_json = _rf.atomic_write, _rf.write_json
@@ -116,8 +114,10 @@ def _require_pyarrow() -> None:
     try:
         import pyarrow  # noqa: F401
     except ImportError:
-        raise ValueError("series_parquet = True needs pyarrow, which is not installed "
-                         "(pip install pyarrow); series.csv is always written") from None
+        raise ValueError(
+            "series_parquet = True needs pyarrow, which is not installed "
+            "(pip install pyarrow); series.csv is always written"
+        ) from None
 
 
 # ---- checkpoints -------------------------------------------------------------
@@ -127,18 +127,27 @@ def _save_checkpoint(folder: Path, s: FlowState, cfg: dict, solver=None) -> Path
     if hasattr(solver, "state_dict"):  # bodies: free-body state and last loads
         arrays["bodies"] = np.array(json.dumps(solver.state_dict(), sort_keys=True))
     buf = io.BytesIO()
-    np.savez(buf, **arrays, scalars=np.array(json.dumps(scalars)),
-             config=np.array(json.dumps(cfg, sort_keys=True)))
+    np.savez(
+        buf,
+        **arrays,
+        scalars=np.array(json.dumps(scalars)),
+        config=np.array(json.dumps(cfg, sort_keys=True)),
+    )
     data = buf.getvalue()
     path = folder / "checkpoints" / f"chk_{s.step:08d}.npz"
     _atomic_write(path, data)
     digest = hashlib.sha256(data).hexdigest()
     _atomic_write(_rf.sidecar(path), _rf.sidecar_text(path, digest))
-    _write_json(folder / "checkpoints" / "latest.json",
-                {"file": path.name, "sha256": digest, "step": s.step, "t": s.t, "config": cfg})
+    _write_json(
+        folder / "checkpoints" / "latest.json",
+        {"file": path.name, "sha256": digest, "step": s.step, "t": s.t, "config": cfg},
+    )
     keep = int(cfg.get("keep_checkpoints", 2))
-    old = sorted(p for p in (folder / "checkpoints").glob("chk_*.npz")
-                 if _rf.checkpoint_step(p.name) is not None)[:-keep]
+    old = sorted(
+        p
+        for p in (folder / "checkpoints").glob("chk_*.npz")
+        if _rf.checkpoint_step(p.name) is not None
+    )[:-keep]
     for p in old:
         p.unlink(missing_ok=True)
         _rf.sidecar(p).unlink(missing_ok=True)
@@ -162,12 +171,15 @@ def _load_verified(folder: Path) -> tuple[FlowState, dict, dict | None, dict]:
             bodies = json.loads(str(z["bodies"])) if "bodies" in z.files else None
     except (OSError, ValueError, KeyError) as exc:  # checksum right, content not a checkpoint
         raise CheckpointError(f"checkpoint {path} cannot be read ({exc})") from None
-    s = FlowState(**{k: arrs.get(k) for k in FlowState.ARRAYS}, t=float(scal["t"]),
-                  step=int(scal["step"]), dt_prev=float(scal["dt_prev"]),
-                  inflow=float(scal["inflow"]))
+    s = FlowState(
+        **{k: arrs.get(k) for k in FlowState.ARRAYS},
+        t=float(scal["t"]),
+        step=int(scal["step"]),
+        dt_prev=float(scal["dt_prev"]),
+        inflow=float(scal["inflow"]),
+    )
     if s.step != found["step"]:
-        raise CheckpointError(f"checkpoint {path} holds step {s.step}, not the step its "
-                              f"name says")
+        raise CheckpointError(f"checkpoint {path} holds step {s.step}, not the step its name says")
     return s, cfg, bodies, found
 
 
@@ -262,8 +274,14 @@ def _progress(total: float, initial: float):
         from tqdm.auto import tqdm
     except ImportError:  # pragma: no cover - tqdm is optional
         return None
-    return tqdm(total=total, initial=initial, unit="T", disable=None, file=sys.stderr,
-                bar_format="{l_bar}{bar}| t={n:.4g}/{total:.4g} [{elapsed}<{remaining}]")
+    return tqdm(
+        total=total,
+        initial=initial,
+        unit="T",
+        disable=None,
+        file=sys.stderr,
+        bar_format="{l_bar}{bar}| t={n:.4g}/{total:.4g} [{elapsed}<{remaining}]",
+    )
 
 
 def _outputs_reached(t: float, interval: float) -> int:
@@ -275,8 +293,9 @@ def _outputs_reached(t: float, interval: float) -> int:
     return math.floor(t / interval + 1e-9)
 
 
-def _loop(folder: Path, cfg: dict, solver: Solver, s: FlowState, progress: bool,
-          status: _rf.RunStatus) -> dict:
+def _loop(
+    folder: Path, cfg: dict, solver: Solver, s: FlowState, progress: bool, status: _rf.RunStatus
+) -> dict:
     t_end = float(cfg["t_end"])
     rows: list[dict] = []
     snap_dt = cfg["snapshot_interval"]
@@ -312,8 +331,13 @@ def _loop(folder: Path, cfg: dict, solver: Solver, s: FlowState, progress: bool,
             if next_k is not None and (k := _outputs_reached(s.t, snap_dt)) >= next_k:
                 # the first step at or past output time k*snap_dt (several passed in one
                 # step: one snapshot, for the last of them); its exact time is recorded
-                write_snapshot(folder / "snapshots" / f"snap_{s.step:08d}.nc", solver, s,
-                               requested_time=k * snap_dt, case=cfg["case"])
+                write_snapshot(
+                    folder / "snapshots" / f"snap_{s.step:08d}.nc",
+                    solver,
+                    s,
+                    requested_time=k * snap_dt,
+                    case=cfg["case"],
+                )
                 next_k = k + 1
             if s.step % cfg["checkpoint_every"] == 0:
                 _flush_series(folder, rows, pq)
@@ -334,8 +358,9 @@ def _loop(folder: Path, cfg: dict, solver: Solver, s: FlowState, progress: bool,
         raise
     except BaseException as exc:  # Ctrl-C, a full disk...: not running any more
         try:
-            status.write("interrupted", s.step, s.t,
-                         message=f"{type(exc).__name__}: {exc}".rstrip(": "))
+            status.write(
+                "interrupted", s.step, s.t, message=f"{type(exc).__name__}: {exc}".rstrip(": ")
+            )
         except OSError:
             pass
         raise
@@ -348,8 +373,13 @@ def _loop(folder: Path, cfg: dict, solver: Solver, s: FlowState, progress: bool,
     _save_checkpoint(folder, s, cfg, solver)
     # the end of the run: t_end (the last step is cut to land on it), or the time the
     # steady-swim rule stopped the run
-    write_snapshot(folder / "snapshots" / f"snap_{s.step:08d}.nc", solver, s,
-                   requested_time=t_end if final == "finished" else s.t, case=cfg["case"])
+    write_snapshot(
+        folder / "snapshots" / f"snap_{s.step:08d}.nc",
+        solver,
+        s,
+        requested_time=t_end if final == "finished" else s.t,
+        case=cfg["case"],
+    )
     if swimmer:
         solver.finalize(folder, read_series(folder))
     status.write(final, s.step, s.t, **_swim(solver))
@@ -361,12 +391,24 @@ def _swim(solver) -> dict:
     if not hasattr(solver, "swim_status"):
         return {}
     st = solver.swim_status()
-    return {"swim": {"steady": bool(st["steady"]), "steady_from_period": st["period"],
-                     "periods_run": int(st["periods_run"]), "U": float(st["U"])}}
+    return {
+        "swim": {
+            "steady": bool(st["steady"]),
+            "steady_from_period": st["period"],
+            "periods_run": int(st["periods_run"]),
+            "U": float(st["U"]),
+        }
+    }
 
 
-def run_case(case: str, folder: str | os.PathLike, *, progress: bool = True,
-             overwrite: bool = False, **options) -> dict:
+def run_case(
+    case: str,
+    folder: str | os.PathLike,
+    *,
+    progress: bool = True,
+    overwrite: bool = False,
+    **options,
+) -> dict:
     """Run a named case from its initial condition, writing a run folder.
 
     Parameters
@@ -440,10 +482,15 @@ def run_case(case: str, folder: str | os.PathLike, *, progress: bool = True,
         raise ValueError(f"folder = {str(folder)!r} is not writable")
     _rf.refuse_live(folder)
     # an overwritten run leaves nothing a later resume or status could take for its own
-    old = [folder / "series.csv", folder / "series.parquet", folder / "status.json",
-           folder / "checkpoints" / "latest.json"]
-    old += [p for pat in ("chk_*.npz", "chk_*.npz.sha256")
-            for p in (folder / "checkpoints").glob(pat)]
+    old = [
+        folder / "series.csv",
+        folder / "series.parquet",
+        folder / "status.json",
+        folder / "checkpoints" / "latest.json",
+    ]
+    old += [
+        p for pat in ("chk_*.npz", "chk_*.npz.sha256") for p in (folder / "checkpoints").glob(pat)
+    ]
     old += list((folder / "snapshots").glob("snap_*.nc"))
     for p in old:
         p.unlink(missing_ok=True)
@@ -527,13 +574,18 @@ def resume(folder: str | os.PathLike, *, progress: bool = True, **changes) -> di
     requested["max_steps"] = None  # a stop limit applies to one invocation only
     requested.update({k: v for k, v in changes.items() if v is not None})
     cfg = _full_config(requested.pop("case"), requested)
-    diff = {k for k in set(_physics(cfg)) | set(_physics(ck_cfg))
-            if _physics(cfg).get(k) != _physics(ck_cfg).get(k)}
+    diff = {
+        k
+        for k in set(_physics(cfg)) | set(_physics(ck_cfg))
+        if _physics(cfg).get(k) != _physics(ck_cfg).get(k)
+    }
     if diff:
-        detail = ", ".join(f"{k}: checkpoint {ck_cfg.get(k)!r} vs requested {cfg.get(k)!r}"
-                           for k in sorted(diff))
-        raise ValueError(f"resume refused, the configuration differs from the checkpoint's "
-                         f"({detail})")
+        detail = ", ".join(
+            f"{k}: checkpoint {ck_cfg.get(k)!r} vs requested {cfg.get(k)!r}" for k in sorted(diff)
+        )
+        raise ValueError(
+            f"resume refused, the configuration differs from the checkpoint's ({detail})"
+        )
     extra = {"resumed_from": {"file": found["path"].name, "step": s.step, "t": s.t}}
     if found["rejected"] or found["pointer_problem"]:
         extra["fallback"] = _rf.fallback(folder, found, s.step, s.t)
@@ -636,8 +688,9 @@ def run_status(folder: str | os.PathLike) -> dict:
             live = _rf.liveness(st)
             out["liveness"] = live
             if live["alive"] is False:
-                out.update(state="interrupted", recorded_state=st["state"],
-                           interrupted=live["reason"])
+                out.update(
+                    state="interrupted", recorded_state=st["state"], interrupted=live["reason"]
+                )
     try:
         meta, ptr_problem = _rf.read_pointer(folder)
     except CheckpointError as exc:
@@ -652,8 +705,11 @@ def run_status(folder: str | os.PathLike) -> dict:
         except CheckpointError as exc:
             out["resume_from"] = {"error": str(exc)}
         else:
-            out["resume_from"] = {"file": found["path"].name, "step": found["step"],
-                                  "passed_over": [r["reason"] for r in found["rejected"]]}
+            out["resume_from"] = {
+                "file": found["path"].name,
+                "step": found["step"],
+                "passed_over": [r["reason"] for r in found["rejected"]],
+            }
             step = out.get("step")
             if isinstance(step, int) and found["step"] > step:
                 # killed between a checkpoint and the status write after it (and
@@ -666,8 +722,9 @@ def run_status(folder: str | os.PathLike) -> dict:
     if (folder / "series.csv").exists():
         df = read_series(folder)
         if len(df):
-            out["last"] = {k: (v.item() if hasattr(v, "item") else v)
-                           for k, v in df.iloc[-1].to_dict().items()}
+            out["last"] = {
+                k: (v.item() if hasattr(v, "item") else v) for k, v in df.iloc[-1].to_dict().items()
+            }
     out["snapshots"] = len(list((folder / "snapshots").glob("*.nc")))
     done = out.get("state") in ("steady", "finished")
     if done and (folder / "swim.json").exists():
@@ -677,6 +734,5 @@ def run_status(folder: str | os.PathLike) -> dict:
         from nhswim.cfd.slotcar_run import analyse_series
 
         res = analyse_series(out["config"], read_series(folder))
-        out["swim_summary"] = {k: v for k, v in res.items()
-                               if k not in ("periods", "phase", "aoa")}
+        out["swim_summary"] = {k: v for k, v in res.items() if k not in ("periods", "phase", "aoa")}
     return out

@@ -116,14 +116,25 @@ class SlotCarFlow:
     True
     """
 
-    def __init__(self, solver: Solver, geometry: SlotCarGeometry, amplitude: float,
-                 period: float = 1.0, *, coupling=None, initial_speed: float = 1.0,
-                 theta0: float = 0.0, width: float = 1.0, interior: str = "fields") -> None:
+    def __init__(
+        self,
+        solver: Solver,
+        geometry: SlotCarGeometry,
+        amplitude: float,
+        period: float = 1.0,
+        *,
+        coupling=None,
+        initial_speed: float = 1.0,
+        theta0: float = 0.0,
+        width: float = 1.0,
+        interior: str = "fields",
+    ) -> None:
         if not solver.bc.has_inflow:
             raise ValueError("the slot car needs a solver whose west side is an inflow")
         if not (math.isfinite(initial_speed) and initial_speed > 0):
-            raise ValueError(f"initial_speed = {initial_speed!r} is not in the allowed range "
-                             f"(0, inf)")
+            raise ValueError(
+                f"initial_speed = {initial_speed!r} is not in the allowed range (0, inf)"
+            )
         self.solver, self.geometry = solver, geometry
         self.rotation = RotationState(theta0, 0.0, initial_speed)
         self.motion = FinMotion(geometry, self.rotation, amplitude, period)
@@ -136,8 +147,7 @@ class SlotCarFlow:
         self.flow = ImmersedFlow(solver, [self.fin], width=width, interior=interior)
         self.ib: ImmersedBoundary = self.flow.ib
         solver.set_inflow(lambda t: self.rotation.at(t)[3])
-        self.coupling = coupling if dataclasses.is_dataclass(coupling) else make_coupling(
-            coupling)
+        self.coupling = coupling if dataclasses.is_dataclass(coupling) else make_coupling(coupling)
         self.load: BodyLoad | None = None
         self.iterations = 0
         self._relaxation: float | None = None  # Aitken factor carried from step to step
@@ -192,7 +202,8 @@ class SlotCarFlow:
 
         w0 = self.coupling.relaxation if self._relaxation is None else self._relaxation
         a, self._relaxation, self.iterations, (st, self.load) = aitken_iterate(
-            trial, a, w0, dt, self.coupling, t_new)
+            trial, a, w0, dt, self.coupling, t_new
+        )
         self.rotation.set_trial(t_new, dt, a[0], a[1])  # the accepted trial
         for f in dataclasses.fields(FlowState):
             setattr(s, f.name, getattr(st, f.name))
@@ -231,11 +242,20 @@ class SlotCarFlow:
         c, sn = math.cos(k.theta), math.sin(k.theta)
         l_cp = self.centre_of_pressure() if ld is not None else math.nan
         return {
-            "t": float(s.t), "U": u, "theta": th, "omega": om, "phi": k.theta - th,
-            "fx": fx, "fy": fy, "moment": mom, "thrust": -fx,
-            "F_n": -sn * fx + c * fy, "F_t": c * fx + sn * fy,
+            "t": float(s.t),
+            "U": u,
+            "theta": th,
+            "omega": om,
+            "phi": k.theta - th,
+            "fx": fx,
+            "fy": fy,
+            "moment": mom,
+            "thrust": -fx,
+            "F_n": -sn * fx + c * fy,
+            "F_t": c * fx + sn * fy,
             "L_NH": zero_aoa_location(k, u),
-            "vn_joint": joint_normal_velocity(k, u), "omega2": k.omega,
+            "vn_joint": joint_normal_velocity(k, u),
+            "omega2": k.omega,
             "alpha_mid": float(angle_of_attack(k, u, np.array([0.5 * self.geometry.L2]))[0]),
             "L_cp": l_cp,
             "iterations": self.iterations,
@@ -267,9 +287,12 @@ class SlotCarFlow:
     def state_dict(self) -> dict:
         """Body state, the last load and the carried relaxation factor (for checkpoints)."""
         ld = self.load
-        return {"rotation": self.rotation.state_dict(),
-                "load": None if ld is None else [ld.fx, ld.fy, ld.moment, ld.t],
-                "relaxation": self._relaxation, "iterations": self.iterations}
+        return {
+            "rotation": self.rotation.state_dict(),
+            "load": None if ld is None else [ld.fx, ld.fy, ld.moment, ld.t],
+            "relaxation": self._relaxation,
+            "iterations": self.iterations,
+        }
 
     def load_state(self, d: dict) -> None:
         """Restore :meth:`state_dict`."""

@@ -36,8 +36,15 @@ import numpy as np
 from nhswim.cfd.bodies import Body, NacaFoil
 from nhswim.cfd.motion import Kinematics, Motion
 
-__all__ = ["SlotCarGeometry", "FinMotion", "RotationState", "angle_of_attack",
-           "zero_aoa_location", "joint_normal_velocity", "strouhal_numbers"]
+__all__ = [
+    "SlotCarGeometry",
+    "FinMotion",
+    "RotationState",
+    "angle_of_attack",
+    "zero_aoa_location",
+    "joint_normal_velocity",
+    "strouhal_numbers",
+]
 
 
 def _check(name: str, value: float, lo: float, hi: float, *, lo_open: bool = False) -> float:
@@ -116,7 +123,8 @@ class SlotCarGeometry:
         if self.fin_length + self.fin_leading_edge > 1.0 + 1e-12:
             raise ValueError(
                 f"fin_length + fin_leading_edge = {self.fin_length + self.fin_leading_edge:g} "
-                f"is not in the allowed range (0, 1]: the fin must end on body 2")
+                f"is not in the allowed range (0, 1]: the fin must end on body 2"
+            )
         _check("fin_thickness", self.fin_thickness, 0.0, 0.5, lo_open=True)
         _check("mass", self.mass, 0.0, math.inf, lo_open=True)
         _check("inertia", self.inertia, 0.0, math.inf, lo_open=True)
@@ -142,9 +150,18 @@ class SlotCarGeometry:
 
     def to_dict(self) -> dict:
         """JSON form."""
-        return {k: float(getattr(self, k)) for k in
-                ("L1", "L2", "fin_length", "fin_leading_edge", "fin_thickness", "mass",
-                 "inertia")}
+        return {
+            k: float(getattr(self, k))
+            for k in (
+                "L1",
+                "L2",
+                "fin_length",
+                "fin_leading_edge",
+                "fin_thickness",
+                "mass",
+                "inertia",
+            )
+        }
 
 
 class RotationState:
@@ -216,14 +233,19 @@ class RotationState:
 
     def state_dict(self) -> dict:
         """Plain numbers for checkpoints."""
-        return {"t": self.t, "theta": self.theta, "omega": self.omega, "alpha": self.alpha,
-                "speed": self.speed, "speed_rate": self.speed_rate}
+        return {
+            "t": self.t,
+            "theta": self.theta,
+            "omega": self.omega,
+            "alpha": self.alpha,
+            "speed": self.speed,
+            "speed_rate": self.speed_rate,
+        }
 
     def load_state(self, d: dict) -> None:
         """Restore :meth:`state_dict`."""
         self.t = float(d["t"])
-        self.theta, self.omega, self.alpha = float(d["theta"]), float(d["omega"]), float(
-            d["alpha"])
+        self.theta, self.omega, self.alpha = float(d["theta"]), float(d["omega"]), float(d["alpha"])
         self.speed, self.speed_rate = float(d["speed"]), float(d["speed_rate"])
         self._trial = None
 
@@ -270,8 +292,13 @@ class FinMotion(Motion):
     (0.2, 0.0, -7.895684)
     """
 
-    def __init__(self, geometry: SlotCarGeometry, rotation: RotationState, amplitude: float,
-                 period: float = 1.0) -> None:
+    def __init__(
+        self,
+        geometry: SlotCarGeometry,
+        rotation: RotationState,
+        amplitude: float,
+        period: float = 1.0,
+    ) -> None:
         self.geometry, self.rotation = geometry, rotation
         self.amplitude = _check("amplitude", amplitude, 0.0, math.pi / 2 - 1e-9)
         self.period = _check("period", period, 0.0, 1e6, lo_open=True)
@@ -289,9 +316,16 @@ class FinMotion(Motion):
         h = 0.5 * self.geometry.L1
         c, s = math.cos(th), math.sin(th)
         return Kinematics(
-            x=h * c, y=h * s, theta=th + ph,
-            u=-h * om * s, v=h * om * c, omega=om + phd,
-            ax=h * (-al * s - om * om * c), ay=h * (al * c - om * om * s), alpha=al + phdd)
+            x=h * c,
+            y=h * s,
+            theta=th + ph,
+            u=-h * om * s,
+            v=h * om * c,
+            omega=om + phd,
+            ax=h * (-al * s - om * om * c),
+            ay=h * (al * c - om * om * s),
+            alpha=al + phdd,
+        )
 
     def fin(self, *, margin: float | None = None, name: str = "fin") -> Body:
         """The fin as an immersed :class:`~nhswim.cfd.Body` moving with body 2."""
@@ -443,8 +477,14 @@ def joint_normal_velocity(k: Kinematics, speed: float) -> float:
     return (k.u - speed) * -math.sin(k.theta) + k.v * math.cos(k.theta)
 
 
-def strouhal_numbers(period: float, amplitude: float, speed: float, L2: float,
-                     *, fixed_excursion: float | None = None) -> dict[str, float]:
+def strouhal_numbers(
+    period: float,
+    amplitude: float,
+    speed: float,
+    L2: float,
+    *,
+    fixed_excursion: float | None = None,
+) -> dict[str, float]:
     """Strouhal number by the stated definition and by the fixed-excursion convention.
 
     ``St = f (2 A_m) / U_s`` with ``A_m = L2 max sin(phi) = L2 sin(a)``; the
@@ -493,5 +533,9 @@ def strouhal_numbers(period: float, amplitude: float, speed: float, L2: float,
     f = 1.0 / period
     a_m = L2 * math.sin(amplitude)
     a_fix = L2 * math.sin(0.2) if fixed_excursion is None else float(fixed_excursion)
-    return {"St": f * 2 * a_m / speed, "St_fixed_Am": f * 2 * a_fix / speed,
-            "A_m": a_m, "A_m_fixed": a_fix}
+    return {
+        "St": f * 2 * a_m / speed,
+        "St_fixed_Am": f * 2 * a_fix / speed,
+        "A_m": a_m,
+        "A_m_fixed": a_fix,
+    }

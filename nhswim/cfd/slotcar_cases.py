@@ -23,12 +23,23 @@ import math
 import re
 from dataclasses import dataclass
 
-__all__ = ["TABLE2", "Table2Row", "FIN_CONFIGS", "SLOTCAR_CASES", "group_viscosity",
-           "slotcar_case", "parse_case_name"]
+__all__ = [
+    "TABLE2",
+    "Table2Row",
+    "FIN_CONFIGS",
+    "SLOTCAR_CASES",
+    "group_viscosity",
+    "slotcar_case",
+    "parse_case_name",
+]
 
 #: (L_f/L2, L_LE/L2) of the four fin configurations.
-FIN_CONFIGS: dict[int, tuple[float, float]] = {1: (1.0, 0.0), 2: (0.5, 0.12), 3: (0.5, 0.25),
-                                               4: (0.5, 0.5)}
+FIN_CONFIGS: dict[int, tuple[float, float]] = {
+    1: (1.0, 0.0),
+    2: (0.5, 0.12),
+    3: (0.5, 0.25),
+    4: (0.5, 0.5),
+}
 
 _L2 = 0.333
 _A_FIXED = _L2 * math.sin(0.2)
@@ -69,8 +80,9 @@ def parse_case_name(name: str) -> tuple[int, float, float, int]:
     """
     m = re.fullmatch(r"case([1-4])_t(\d\d)_a(\d{2,3})_re([1-3])", name)
     if not m:
-        raise ValueError(f"case = {name!r} does not follow the pattern caseX_tYY_aZZ_reW "
-                         f"(X in 1-4, W in 1-3)")
+        raise ValueError(
+            f"case = {name!r} does not follow the pattern caseX_tYY_aZZ_reW (X in 1-4, W in 1-3)"
+        )
     c, t, a, g = m.groups()
     amp = int(a) / 10 if len(a) == 2 else int(a) / 100
     return int(c), int(t) / 10, amp, int(g)
@@ -199,13 +211,24 @@ def slotcar_case(name: str) -> dict:
     """
     full = _ALIASES.get(name, name)
     if full not in SLOTCAR_CASES:
-        raise ValueError(f"case = {name!r} is not one of {sorted(SLOTCAR_CASES)} or "
-                         f"{sorted(_ALIASES)}")
+        raise ValueError(
+            f"case = {name!r} is not one of {sorted(SLOTCAR_CASES)} or {sorted(_ALIASES)}"
+        )
     rows = [r for r in TABLE2 if r.name == full]
     r0 = rows[0]
     nu = group_viscosity(r0.group)
     lf, le = FIN_CONFIGS[r0.config]
-    return {"name": full, "config": r0.config, "fin_length": lf, "fin_leading_edge": le,
-            "period": r0.period, "amplitude": r0.amplitude, "group": r0.group, "nu": nu,
-            "paper": [{"resolution": r.resolution, "Re_L": r.re_L, "St": r.st,
-                       "U_s": r.re_L * nu} for r in rows]}
+    return {
+        "name": full,
+        "config": r0.config,
+        "fin_length": lf,
+        "fin_leading_edge": le,
+        "period": r0.period,
+        "amplitude": r0.amplitude,
+        "group": r0.group,
+        "nu": nu,
+        "paper": [
+            {"resolution": r.resolution, "Re_L": r.re_L, "St": r.st, "U_s": r.re_L * nu}
+            for r in rows
+        ],
+    }

@@ -55,8 +55,17 @@ from nhswim.cfd.swimming import (
 #: Solver options a slot-car configuration passes through.
 SOLVER_KEYS = ("dt", "fourier", "cfl_max", "pressure_solver")
 
-__all__ = ["SLOTCAR_DEFAULTS", "DEFAULT_MAX_PERIODS", "SOLVER_KEYS", "is_slotcar_case",
-           "slotcar_config", "SlotCarCase", "build_slotcar", "run_table", "analyse_series"]
+__all__ = [
+    "SLOTCAR_DEFAULTS",
+    "DEFAULT_MAX_PERIODS",
+    "SOLVER_KEYS",
+    "is_slotcar_case",
+    "slotcar_config",
+    "SlotCarCase",
+    "build_slotcar",
+    "run_table",
+    "analyse_series",
+]
 
 #: Options of a slot-car case and their defaults.
 SLOTCAR_DEFAULTS: dict = {
@@ -87,8 +96,9 @@ def is_slotcar_case(name: str) -> bool:
 DEFAULT_MAX_PERIODS = 100
 
 
-def slotcar_config(name: str, *, max_periods: int | None = None, t_end: float | None = None,
-                   **overrides) -> dict:
+def slotcar_config(
+    name: str, *, max_periods: int | None = None, t_end: float | None = None, **overrides
+) -> dict:
     """Complete, validated configuration of a Table 2 case.
 
     Parameters
@@ -148,37 +158,60 @@ def slotcar_config(name: str, *, max_periods: int | None = None, t_end: float | 
     """
     row = slotcar_case(name)
     if max_periods is not None:
-        if isinstance(max_periods, bool) or not isinstance(max_periods, int) or not (
-                1 <= max_periods <= 100000):
-            raise ValueError(f"max_periods = {max_periods!r} is not an integer in the allowed "
-                             f"range [1, 100000]")
+        if (
+            isinstance(max_periods, bool)
+            or not isinstance(max_periods, int)
+            or not (1 <= max_periods <= 100000)
+        ):
+            raise ValueError(
+                f"max_periods = {max_periods!r} is not an integer in the allowed range [1, 100000]"
+            )
         t_end = max_periods * row["period"]
     elif t_end is None:
         t_end = DEFAULT_MAX_PERIODS * row["period"]
-    if not (isinstance(t_end, int | float) and not isinstance(t_end, bool) and 0 < t_end < 1e7
-            and math.isfinite(t_end)):
+    if not (
+        isinstance(t_end, int | float)
+        and not isinstance(t_end, bool)
+        and 0 < t_end < 1e7
+        and math.isfinite(t_end)
+    ):
         raise ValueError(f"t_end = {t_end!r} is not in the allowed range (0, 1e7)")
-    cfg = {"case": row["name"], **copy.deepcopy(SLOTCAR_DEFAULTS),
-           "dt": None, "fourier": 1.0, "cfl_max": 1.5, "pressure_solver": "auto"}
+    cfg = {
+        "case": row["name"],
+        **copy.deepcopy(SLOTCAR_DEFAULTS),
+        "dt": None,
+        "fourier": 1.0,
+        "cfl_max": 1.5,
+        "pressure_solver": "auto",
+    }
     for k, v in overrides.items():
         if v is None:
             continue
         if k not in cfg or k == "case":
-            raise ValueError(f"option {k!r} is not valid for case {name!r}; valid: "
-                             f"{sorted(set(cfg) - {'case'})}")
+            raise ValueError(
+                f"option {k!r} is not valid for case {name!r}; valid: {sorted(set(cfg) - {'case'})}"
+            )
         cfg[k] = v
     if cfg["resolution"] not in RESOLUTIONS:
-        raise ValueError(f"resolution = {cfg['resolution']!r} is not one of "
-                         f"{sorted(RESOLUTIONS)}")
+        raise ValueError(f"resolution = {cfg['resolution']!r} is not one of {sorted(RESOLUTIONS)}")
     if cfg["coupling"] not in ("explicit", "subiterations") and not isinstance(
-            cfg["coupling"], dict):
+        cfg["coupling"], dict
+    ):
         raise ValueError(f"coupling = {cfg['coupling']!r} is not one of explicit, subiterations")
-    for key, lo, hi in (("initial_speed", 0.0, 10.0), ("force_tol", 0.0, 1.0),
-                        ("speed_tol", 0.0, 1.0), ("fin_thickness", 0.0, 0.5),
-                        ("ib_width", 0.5, 4.0), ("cfl", 0.0, 1.0)):
+    for key, lo, hi in (
+        ("initial_speed", 0.0, 10.0),
+        ("force_tol", 0.0, 1.0),
+        ("speed_tol", 0.0, 1.0),
+        ("fin_thickness", 0.0, 0.5),
+        ("ib_width", 0.5, 4.0),
+        ("cfl", 0.0, 1.0),
+    ):
         v = cfg[key]
-        if isinstance(v, bool) or not isinstance(v, int | float) or not (
-                lo < float(v) <= hi and math.isfinite(float(v))):
+        if (
+            isinstance(v, bool)
+            or not isinstance(v, int | float)
+            or not (lo < float(v) <= hi and math.isfinite(float(v)))
+        ):
             raise ValueError(f"{key} = {v!r} is not in the allowed range ({lo:g}, {hi:g}]")
     for key, lo, hi in (("steady_periods", 1, 100), ("min_periods", 1, 10000)):
         v = cfg[key]
@@ -235,17 +268,25 @@ class SlotCarCase:
         self.cfg = cfg
         self.row = slotcar_case(cfg["case"])
         r = self.row
-        self.geometry = SlotCarGeometry(fin_length=r["fin_length"],
-                                        fin_leading_edge=r["fin_leading_edge"],
-                                        fin_thickness=float(cfg["fin_thickness"]))
+        self.geometry = SlotCarGeometry(
+            fin_length=r["fin_length"],
+            fin_leading_edge=r["fin_leading_edge"],
+            fin_thickness=float(cfg["fin_thickness"]),
+        )
         grid = slot_car_grid(cfg["resolution"])
         opts = {k: cfg[k] for k in ("cfl", "dt", "fourier", "cfl_max", "pressure_solver")}
-        self.solver = Solver(grid, BoundaryConditions(), float(cfg["nu"]),
-                             inflow=float(cfg["initial_speed"]), **opts)
-        self.flow = SlotCarFlow(self.solver, self.geometry, r["amplitude"], r["period"],
-                                coupling=cfg["coupling"],
-                                initial_speed=float(cfg["initial_speed"]),
-                                width=float(cfg["ib_width"]))
+        self.solver = Solver(
+            grid, BoundaryConditions(), float(cfg["nu"]), inflow=float(cfg["initial_speed"]), **opts
+        )
+        self.flow = SlotCarFlow(
+            self.solver,
+            self.geometry,
+            r["amplitude"],
+            r["period"],
+            coupling=cfg["coupling"],
+            initial_speed=float(cfg["initial_speed"]),
+            width=float(cfg["ib_width"]),
+        )
         self.period = float(r["period"])
         self._periods: list[dict] = []  # summaries of completed periods
         self._steady, self._steady_checked = False, -1  # the stopping rule's last answer
@@ -286,8 +327,9 @@ class SlotCarCase:
         tab = period_table(df, self.period)
         row = tab[tab["period"] == k] if len(tab) else tab
         if len(row):
-            self._periods.append({c: float(row[c].iloc[0]) for c in
-                                  ("period", "U_mean", "fx_mean", "fx_amplitude")})
+            self._periods.append(
+                {c: float(row[c].iloc[0]) for c in ("period", "U_mean", "fx_mean", "fx_amplitude")}
+            )
         self._samples = self._samples[-2:]  # the next period starts between these two
 
     def swim_status(self) -> dict:
@@ -295,11 +337,17 @@ class SlotCarCase:
         tab = pd.DataFrame(self._periods)
         if len(tab):
             tab["U_change"] = tab["U_mean"].pct_change()
-        st = steady_state(tab, force_tol=float(self.cfg["force_tol"]),
-                          speed_tol=float(self.cfg["speed_tol"]),
-                          n_periods=int(self.cfg["steady_periods"]),
-                          min_periods=_min_periods(self.cfg)) if len(tab) else {
-            "steady": False, "period": None, "periods_run": 0}
+        st = (
+            steady_state(
+                tab,
+                force_tol=float(self.cfg["force_tol"]),
+                speed_tol=float(self.cfg["speed_tol"]),
+                n_periods=int(self.cfg["steady_periods"]),
+                min_periods=_min_periods(self.cfg),
+            )
+            if len(tab)
+            else {"steady": False, "period": None, "periods_run": 0}
+        )
         st["U"] = self.flow.rotation.speed
         return st
 
@@ -330,8 +378,11 @@ class SlotCarCase:
     # ---- checkpoints ---------------------------------------------------------------------
     def state_dict(self) -> dict:
         """Body state, last load and the stopping rule's period summaries."""
-        return {"flow": self.flow.state_dict(), "periods": self._periods,
-                "samples": [list(x) for x in self._samples]}
+        return {
+            "flow": self.flow.state_dict(),
+            "periods": self._periods,
+            "samples": [list(x) for x in self._samples],
+        }
 
     def load_state(self, d: dict) -> None:
         """Restore :meth:`state_dict`."""
@@ -354,11 +405,14 @@ class SlotCarCase:
         folder = Path(folder)
         for name in ("periods", "phase", "aoa"):
             if name in res:
-                _atomic_write(folder / f"{name}.csv",
-                              res[name].to_csv(index=False, float_format="%.10g").encode())
+                _atomic_write(
+                    folder / f"{name}.csv",
+                    res[name].to_csv(index=False, float_format="%.10g").encode(),
+                )
         summary = swim_summary(self.cfg, res)
-        _atomic_write(folder / "swim.json",
-                      (json.dumps(summary, indent=2, default=float) + "\n").encode())
+        _atomic_write(
+            folder / "swim.json", (json.dumps(summary, indent=2, default=float) + "\n").encode()
+        )
         return summary
 
 
@@ -437,14 +491,24 @@ def analyse_series(cfg: dict, series: pd.DataFrame) -> dict:
 
     row = slotcar_case(cfg["case"])
     period = float(row["period"])
-    g = SlotCarGeometry(fin_length=row["fin_length"], fin_leading_edge=row["fin_leading_edge"],
-                        fin_thickness=float(cfg["fin_thickness"]))
+    g = SlotCarGeometry(
+        fin_length=row["fin_length"],
+        fin_leading_edge=row["fin_leading_edge"],
+        fin_thickness=float(cfg["fin_thickness"]),
+    )
     motion = FinMotion(g, RotationState(), row["amplitude"], period)
     tab = period_table(series, period)
-    st = steady_state(tab, force_tol=float(cfg["force_tol"]), speed_tol=float(cfg["speed_tol"]),
-                      n_periods=int(cfg["steady_periods"]),
-                      min_periods=_min_periods(cfg)) if len(tab) else {
-        "steady": False, "period": None, "periods_run": 0}
+    st = (
+        steady_state(
+            tab,
+            force_tol=float(cfg["force_tol"]),
+            speed_tol=float(cfg["speed_tol"]),
+            n_periods=int(cfg["steady_periods"]),
+            min_periods=_min_periods(cfg),
+        )
+        if len(tab)
+        else {"steady": False, "period": None, "periods_run": 0}
+    )
     out = {"case": cfg["case"], "resolution": cfg["resolution"], "swim": st, "periods": tab}
     if len(tab) == 0:
         return out
@@ -455,19 +519,25 @@ def analyse_series(cfg: dict, series: pd.DataFrame) -> dict:
         phase["alpha_at_mean"] = aoa_at(phase, motion, l_nh)
     out["phase"] = phase
     out["aoa"] = aoa_snapshots(series, motion, period)
-    nums = swim_numbers(float(last["U_mean"]), float(cfg["nu"]), period, row["amplitude"],
-                        g.length, g.L2)
-    out["numbers"] = {**nums, "L_NH_mean_over_L2": l_nh / g.L2,
-                      "L_cp_mean_over_L2": float(last.get("L_cp_mean", math.nan)) / g.L2,
-                      "theta_amplitude": float(last.get("theta_amplitude", math.nan)),
-                      "F_n_amplitude": float(last.get("F_n_amplitude", math.nan))}
+    nums = swim_numbers(
+        float(last["U_mean"]), float(cfg["nu"]), period, row["amplitude"], g.length, g.L2
+    )
+    out["numbers"] = {
+        **nums,
+        "L_NH_mean_over_L2": l_nh / g.L2,
+        "L_cp_mean_over_L2": float(last.get("L_cp_mean", math.nan)) / g.L2,
+        "theta_amplitude": float(last.get("theta_amplitude", math.nan)),
+        "F_n_amplitude": float(last.get("F_n_amplitude", math.nan)),
+    }
     out["numbers"].update(extrapolated_speed(tab))
     if math.isfinite(out["numbers"]["U_s_extrapolated"]):
-        out["numbers"]["Re_L_extrapolated"] = out["numbers"]["U_s_extrapolated"] * g.length / float(
-            cfg["nu"])
+        out["numbers"]["Re_L_extrapolated"] = (
+            out["numbers"]["U_s_extrapolated"] * g.length / float(cfg["nu"])
+        )
     if "alpha_at_mean" in phase:
         out["numbers"]["alpha_at_mean_max_deg"] = float(
-            np.degrees(np.abs(phase["alpha_at_mean"]).max()))
+            np.degrees(np.abs(phase["alpha_at_mean"]).max())
+        )
     out["paper"] = row["paper"]
     return out
 
@@ -482,8 +552,14 @@ def build_slotcar(cfg: dict) -> tuple[SlotCarCase, FlowState]:
     name = cfg["case"]
     if name not in SLOTCAR_CASES:
         raise ValueError(f"case = {name!r} is not a slot-car case")
-    cfg = slotcar_config(name, **{k: v for k, v in cfg.items()
-                                  if k in SLOTCAR_DEFAULTS or k in SOLVER_KEYS or k == "t_end"})
+    cfg = slotcar_config(
+        name,
+        **{
+            k: v
+            for k, v in cfg.items()
+            if k in SLOTCAR_DEFAULTS or k in SOLVER_KEYS or k == "t_end"
+        },
+    )
     case = SlotCarCase(cfg)
     return case, case.initial_state()
 
@@ -555,9 +631,14 @@ def run_table(cases, root, *, executor=None, **options) -> list[dict]:
     False
     """
     names = [slotcar_case(c)["name"] for c in cases]  # validates every name first
-    slotcar_config(names[0], **{k: v for k, v in options.items()
-                                if k in SLOTCAR_DEFAULTS or k in SOLVER_KEYS
-                                or k in ("max_periods", "t_end")})
+    slotcar_config(
+        names[0],
+        **{
+            k: v
+            for k, v in options.items()
+            if k in SLOTCAR_DEFAULTS or k in SOLVER_KEYS or k in ("max_periods", "t_end")
+        },
+    )
     root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
     jobs = [(c, str(root / c), dict(options)) for c in names]

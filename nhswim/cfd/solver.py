@@ -425,8 +425,9 @@ class Solver:
         cv = convection_v(m, up, vp, uv)
         lu, lv = laplacian_u(m, up), laplacian_v(m, vp)
         c = -1.0 / beta
-        a1, a0 = (1.0, 0.0) if s.hu_prev is None else (
-            1.0 + 0.5 * dt / s.dt_prev, -0.5 * dt / s.dt_prev)
+        a1, a0 = (
+            (1.0, 0.0) if s.hu_prev is None else (1.0 + 0.5 * dt / s.dt_prev, -0.5 * dt / s.dt_prev)
+        )
         rhs_u = self._explicit_rhs(cu, s.hu_prev, s.u, lu, a1, a0, dt, c)
         rhs_v = self._explicit_rhs(cv, s.hv_prev, s.v, lv, a1, a0, dt, c)
         add_gradient_x(m, s.p, rhs_u, -dt * c, bc.periodic_x)
@@ -436,8 +437,9 @@ class Solver:
         # 2. body force on the explicit provisional velocity (immersed boundary hook):
         #    u_hat = u^n + dt (AB2(H) - G p) + 2 beta L u^n
         if self.body_force is not None:
-            fu, fv = self.body_force(t_new, dt, rhs_u * (-beta) + beta * lu,
-                                     rhs_v * (-beta) + beta * lv)
+            fu, fv = self.body_force(
+                t_new, dt, rhs_u * (-beta) + beta * lu, rhs_v * (-beta) + beta * lv
+            )
             rhs_u += (dt * c) * fu
             rhs_v += (dt * c) * fv
         t1b = _clock()
@@ -489,8 +491,10 @@ class Solver:
         s.t, s.step, s.dt_prev, s.inflow = t_new, s.step + 1, dt, inflow
         cmax, loc = self.courant(s, dt)
         t6 = _clock()
-        tm.add([t0, t1, t1b, t2, t3, t4, t5, t6],
-               ("explicit", "body", "rest", "helmholtz", "rest", "poisson", "rest"))
+        tm.add(
+            [t0, t1, t1b, t2, t3, t4, t5, t6],
+            ("explicit", "body", "rest", "helmholtz", "rest", "poisson", "rest"),
+        )
         if not math.isfinite(cmax):
             raise CFDBlowUp(s.step, s.t, loc, "non-finite velocity")
         if cmax > self.cfl_max:
@@ -551,7 +555,9 @@ class Solver:
         g, m = self.grid, self.m
         dy, dx = g.y.widths, g.x.widths
         net = float(
-            xp.dot(s.u[0], dy) - xp.dot(s.u[-1], dy) + xp.dot(s.v[:, 0], dx)
+            xp.dot(s.u[0], dy)
+            - xp.dot(s.u[-1], dy)
+            + xp.dot(s.v[:, 0], dx)
             - xp.dot(s.v[:, -1], dx)
         )
         cmax, _ = self.courant(s, s.dt_prev) if s.dt_prev > 0 else (0.0, None)
@@ -559,9 +565,17 @@ class Solver:
             from nhswim.cfd.fast import fast_integrals
 
             ke, dmax, vmax = fast_integrals(self, s)
-            return {"t": float(s.t), "step": int(s.step), "dt": float(s.dt_prev),
-                    "inflow": float(s.inflow), "kinetic_energy": ke, "max_divergence": dmax,
-                    "net_flux": net, "courant": float(cmax), "max_speed": vmax}
+            return {
+                "t": float(s.t),
+                "step": int(s.step),
+                "dt": float(s.dt_prev),
+                "inflow": float(s.inflow),
+                "kinetic_energy": ke,
+                "max_divergence": dmax,
+                "net_flux": net,
+                "courant": float(cmax),
+                "max_speed": vmax,
+            }
         div = divergence(m, s.u, s.v)
         uc = 0.5 * (s.u[1:] + s.u[:-1])
         vc = 0.5 * (s.v[:, 1:] + s.v[:, :-1])

@@ -78,10 +78,15 @@ def plot_transient(series: pd.DataFrame, period: float = 1.0, *, title: str | No
     fig, ax = _figure(3, 1, (6.0, 6.5))
     t = series["t"].to_numpy() / period
     last = series["t"] >= series["t"].iloc[-1] - period
-    for a, (col, label, scale) in zip(ax[:, 0], (("fx", r"thrust $-F_x$", -1.0),
-                                                 ("U", r"$U$ [$L/T$]", 1.0),
-                                                 ("theta", r"$\theta$ [deg]", 180 / math.pi)),
-                                      strict=True):
+    for a, (col, label, scale) in zip(
+        ax[:, 0],
+        (
+            ("fx", r"thrust $-F_x$", -1.0),
+            ("U", r"$U$ [$L/T$]", 1.0),
+            ("theta", r"$\theta$ [deg]", 180 / math.pi),
+        ),
+        strict=True,
+    ):
         y = scale * series[col].to_numpy()
         a.plot(t, y, lw=0.8)
         a.axhline(float(np.mean(y[last.to_numpy()])), ls="--", color="tab:red", lw=1)
@@ -103,10 +108,17 @@ def _bodies(ax, geometry, theta: float, phi: float) -> None:
     ax.plot([tail[0]], [tail[1]], "ko", mfc="none", ms=4)
 
 
-def plot_fields(x: np.ndarray, y: np.ndarray, fields: dict[str, np.ndarray], *,
-                geometry=None, theta: float = 0.0, phi: float = 0.0,
-                window: tuple[float, float, float, float] = (0.0, 1.4, -0.35, 0.35),
-                title: str | None = None):
+def plot_fields(
+    x: np.ndarray,
+    y: np.ndarray,
+    fields: dict[str, np.ndarray],
+    *,
+    geometry=None,
+    theta: float = 0.0,
+    phi: float = 0.0,
+    window: tuple[float, float, float, float] = (0.0, 1.4, -0.35, 0.35),
+    title: str | None = None,
+):
     """Velocity and vorticity contours near the fin (the paper's Fig. 5).
 
     Parameters
@@ -188,8 +200,14 @@ def plot_fields(x: np.ndarray, y: np.ndarray, fields: dict[str, np.ndarray], *,
     return fig
 
 
-def plot_fin_aoa(aoa: pd.DataFrame, phase: pd.DataFrame, *, L2: float,
-                 mean_l_nh: float | None = None, title: str | None = None):
+def plot_fin_aoa(
+    aoa: pd.DataFrame,
+    phase: pd.DataFrame,
+    *,
+    L2: float,
+    mean_l_nh: float | None = None,
+    title: str | None = None,
+):
     """Angle of attack along body 2 and the centre of pressure (the paper's Fig. 6).
 
     Parameters
@@ -250,7 +268,7 @@ def plot_fin_aoa(aoa: pd.DataFrame, phase: pd.DataFrame, *, L2: float,
     lnh = aoa.groupby("instant")["L_NH"].first()
     mean_lnh = float(np.nanmean(lnh.to_numpy())) if mean_l_nh is None else float(mean_l_nh)
     for i, g in aoa.groupby("instant"):
-        line, = a0.plot(g["s"] / L2, np.degrees(g["alpha"]), lw=1)
+        (line,) = a0.plot(g["s"] / L2, np.degrees(g["alpha"]), lw=1)
         if math.isfinite(lnh[i]):
             a0.plot([lnh[i] / L2], [0.0], "o", color=line.get_color(), mfc="none")
     a0.axvline(mean_lnh / L2, ls="-.", color="k", lw=1)

@@ -20,8 +20,15 @@ import math
 import numpy as np
 import pandas as pd
 
-__all__ = ["period_table", "steady_state", "phase_resolved", "swim_numbers",
-           "aoa_snapshots", "aoa_at", "extrapolated_speed"]
+__all__ = [
+    "period_table",
+    "steady_state",
+    "phase_resolved",
+    "swim_numbers",
+    "aoa_snapshots",
+    "aoa_at",
+    "extrapolated_speed",
+]
 
 _AMPLITUDE_COLUMNS = ("fx", "theta", "F_n", "moment")
 
@@ -133,24 +140,30 @@ def period_table(df: pd.DataFrame, period: float, *, samples: int = 200) -> pd.D
             row["L_NH_finite"] = float(fin.size / seg.size) if seg.size else math.nan
         if "vn_joint" in w and "omega2" in w:
             den = float((w["omega2"] ** 2).sum())
-            row["L_NH_lsq"] = (-float((w["vn_joint"] * w["omega2"]).sum()) / den
-                               if den > 0 else math.nan)
+            row["L_NH_lsq"] = (
+                -float((w["vn_joint"] * w["omega2"]).sum()) / den if den > 0 else math.nan
+            )
         if "L_cp" in df.columns:
             lcp = w["L_cp"].to_numpy(float)
             ok = np.isfinite(lcp)
             row["L_cp_median"] = float(np.median(lcp[ok])) if ok.any() else math.nan
             if "F_n" in w:  # weighted by |F_n|: L_cp is singular where F_n changes sign
                 wt = np.abs(w["F_n"].to_numpy(float))[ok]
-                row["L_cp_mean"] = (float(wt @ lcp[ok] / wt.sum()) if wt.sum() > 0
-                                    else math.nan)
+                row["L_cp_mean"] = float(wt @ lcp[ok] / wt.sum()) if wt.sum() > 0 else math.nan
             else:
                 row["L_cp_mean"] = float(lcp[ok].mean()) if ok.any() else math.nan
         rows.append(row)
     return pd.DataFrame(rows)
 
 
-def steady_state(table: pd.DataFrame, *, force_tol: float = 0.05, speed_tol: float = 1e-3,
-                 n_periods: int = 2, min_periods: int = 1) -> dict:
+def steady_state(
+    table: pd.DataFrame,
+    *,
+    force_tol: float = 0.05,
+    speed_tol: float = 1e-3,
+    n_periods: int = 2,
+    min_periods: int = 1,
+) -> dict:
     """Whether and when steady swimming is reached.
 
     Steady from the first of ``n_periods`` consecutive periods whose mean
@@ -222,9 +235,17 @@ def steady_state(table: pd.DataFrame, *, force_tol: float = 0.05, speed_tol: flo
         raise ValueError(f"n_periods = {n_periods!r} is not an integer >= 1")
     if not (isinstance(min_periods, int) and min_periods >= 1):
         raise ValueError(f"min_periods = {min_periods!r} is not an integer >= 1")
-    out = {"steady": False, "period": None, "periods_run": int(len(table)),
-           "force_tol": force_tol, "speed_tol": speed_tol, "n_periods": n_periods,
-           "min_periods": min_periods, "force_ratio": math.nan, "speed_change": math.nan}
+    out = {
+        "steady": False,
+        "period": None,
+        "periods_run": int(len(table)),
+        "force_tol": force_tol,
+        "speed_tol": speed_tol,
+        "n_periods": n_periods,
+        "min_periods": min_periods,
+        "force_ratio": math.nan,
+        "speed_change": math.nan,
+    }
     if table.empty:
         return out
     ratio = (table["fx_mean"].abs() / table["fx_amplitude"]).to_numpy()
@@ -240,8 +261,9 @@ def steady_state(table: pd.DataFrame, *, force_tol: float = 0.05, speed_tol: flo
     return out
 
 
-def phase_resolved(df: pd.DataFrame, period: float, *, samples: int = 200,
-                   which: int = -1) -> pd.DataFrame:
+def phase_resolved(
+    df: pd.DataFrame, period: float, *, samples: int = 200, which: int = -1
+) -> pd.DataFrame:
     """The series over one complete period (default the last) on a uniform phase grid.
 
     Parameters
@@ -298,8 +320,9 @@ def phase_resolved(df: pd.DataFrame, period: float, *, samples: int = 200,
     return _resample(df, k * period, period, samples)
 
 
-def swim_numbers(u_s: float, nu: float, period: float, amplitude: float, L: float,
-                 L2: float) -> dict[str, float]:
+def swim_numbers(
+    u_s: float, nu: float, period: float, amplitude: float, L: float, L2: float
+) -> dict[str, float]:
     """``U_s``, ``Re_L = U_s L / nu`` and the Strouhal number in both conventions.
 
     ``St = f 2 A_m / U_s`` with ``A_m = L2 sin(a)`` (the stated definition)
@@ -345,12 +368,23 @@ def swim_numbers(u_s: float, nu: float, period: float, amplitude: float, L: floa
     0.556
     """
     f = 1.0 / period
-    return {"U_s": u_s, "Re_L": u_s * L / nu, "St": f * 2 * L2 * math.sin(amplitude) / u_s,
-            "St_fixed_Am": f * 2 * L2 * math.sin(0.2) / u_s}
+    return {
+        "U_s": u_s,
+        "Re_L": u_s * L / nu,
+        "St": f * 2 * L2 * math.sin(amplitude) / u_s,
+        "St_fixed_Am": f * 2 * L2 * math.sin(0.2) / u_s,
+    }
 
 
-def aoa_snapshots(df: pd.DataFrame, motion, period: float, *, n: int = 10,
-                  s: np.ndarray | None = None, which: int = -1) -> pd.DataFrame:
+def aoa_snapshots(
+    df: pd.DataFrame,
+    motion,
+    period: float,
+    *,
+    n: int = 10,
+    s: np.ndarray | None = None,
+    which: int = -1,
+) -> pd.DataFrame:
     """Angle of attack along body 2 at ``n`` equally spaced instants of one period.
 
     Parameters
@@ -417,8 +451,10 @@ def aoa_snapshots(df: pd.DataFrame, motion, period: float, *, n: int = 10,
     for i, t, u, k in _row_kinematics(motion, w):
         a = angle_of_attack(k, u, s)
         lnh = zero_aoa_location(k, u)
-        rows += [{"instant": i, "t": t, "s": float(sv), "alpha": float(av), "L_NH": lnh}
-                 for sv, av in zip(s, a, strict=True)]
+        rows += [
+            {"instant": i, "t": t, "s": float(sv), "alpha": float(av), "L_NH": lnh}
+            for sv, av in zip(s, a, strict=True)
+        ]
     return pd.DataFrame(rows)
 
 

@@ -74,8 +74,14 @@ def _tg_case(box: bool) -> str:
     return "taylor-green-box" if box else "taylor-green"
 
 
-def taylor_green_errors(n: int, *, box: bool = False, semi_discrete: bool = False,
-                        return_state: bool = False, **overrides) -> dict:
+def taylor_green_errors(
+    n: int,
+    *,
+    box: bool = False,
+    semi_discrete: bool = False,
+    return_state: bool = False,
+    **overrides,
+) -> dict:
     """Run the Taylor-Green case and measure its errors.
 
     Parameters
@@ -219,8 +225,7 @@ def taylor_green_space(ns=(16, 32, 64), *, box: bool = False, **overrides) -> di
     }
 
 
-def taylor_green_time(dts=(0.2, 0.1, 0.05), *, n: int = 32, box: bool = False,
-                      **overrides) -> dict:
+def taylor_green_time(dts=(0.2, 0.1, 0.05), *, n: int = 32, box: bool = False, **overrides) -> dict:
     """Temporal convergence on a fixed grid with fixed steps ``dts``.
 
     Periodic square (uniform): error against the semi-discrete exact solution.
@@ -266,14 +271,28 @@ def taylor_green_time(dts=(0.2, 0.1, 0.05), *, n: int = 32, box: bool = False,
     if not box:
         runs = [taylor_green_errors(n, dt=float(d), semi_discrete=True, **over) for d in dts]
         errs = [r["err_u"] for r in runs]
-        return {"case": "taylor-green", "n": n, "dt": [float(d) for d in dts], "errors": errs,
-                "order": observed_orders(dts, errs), "reference": "semi-discrete exact"}
+        return {
+            "case": "taylor-green",
+            "n": n,
+            "dt": [float(d) for d in dts],
+            "errors": errs,
+            "order": observed_orders(dts, errs),
+            "reference": "semi-discrete exact",
+        }
     dts = [float(d) for d in dts]
-    states = [taylor_green_errors(n, box=True, dt=d, return_state=True, **over)["state"]
-              for d in [*dts, dts[-1] / 2]]
+    states = [
+        taylor_green_errors(n, box=True, dt=d, return_state=True, **over)["state"]
+        for d in [*dts, dts[-1] / 2]
+    ]
     errs = [float(np.abs(states[k].u - states[k + 1].u).max()) for k in range(len(dts))]
-    return {"case": "taylor-green-box", "n": n, "dt": dts, "errors": errs,
-            "order": observed_orders(dts, errs), "reference": "Richardson (dt vs dt/2)"}
+    return {
+        "case": "taylor-green-box",
+        "n": n,
+        "dt": dts,
+        "errors": errs,
+        "order": observed_orders(dts, errs),
+        "reference": "Richardson (dt vs dt/2)",
+    }
 
 
 def ghia_profiles() -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -311,9 +330,15 @@ def ghia_profiles() -> tuple[pd.DataFrame, pd.DataFrame]:
     return u, v
 
 
-def cavity_errors(re: float = 100.0, n: int = 64, *, t_end: float | None = None,
-                  steady_tol: float = 1e-4, return_profiles: bool = False,
-                  **overrides) -> dict:
+def cavity_errors(
+    re: float = 100.0,
+    n: int = 64,
+    *,
+    t_end: float | None = None,
+    steady_tol: float = 1e-4,
+    return_profiles: bool = False,
+    **overrides,
+) -> dict:
     """Run the lid-driven cavity to a steady state and compare with Ghia et al.
 
     Parameters

@@ -65,24 +65,47 @@ RE_CRITICAL = 47.0
 #: ``St = -3.3265/Re + 0.1816 + 1.6e-4 Re`` to parallel-shedding experiments.
 CYLINDER_REFERENCES: dict[int, list[dict]] = {
     40: [
-        {"source": "Dennis & Chang (1970), J. Fluid Mech. 42, 471-489",
-         "kind": "numerical", "cd": 1.522, "recirculation_length": 2.345},
-        {"source": "Fornberg (1980), J. Fluid Mech. 98, 819-855",
-         "kind": "numerical", "cd": 1.498, "recirculation_length": 2.24},
-        {"source": "Tritton (1959), J. Fluid Mech. 6, 547-567",
-         "kind": "experiment", "cd": 1.59},
-        {"source": "Coutanceau & Bouard (1977), J. Fluid Mech. 79, 231-256",
-         "kind": "experiment", "recirculation_length": 2.13},
+        {
+            "source": "Dennis & Chang (1970), J. Fluid Mech. 42, 471-489",
+            "kind": "numerical",
+            "cd": 1.522,
+            "recirculation_length": 2.345,
+        },
+        {
+            "source": "Fornberg (1980), J. Fluid Mech. 98, 819-855",
+            "kind": "numerical",
+            "cd": 1.498,
+            "recirculation_length": 2.24,
+        },
+        {"source": "Tritton (1959), J. Fluid Mech. 6, 547-567", "kind": "experiment", "cd": 1.59},
+        {
+            "source": "Coutanceau & Bouard (1977), J. Fluid Mech. 79, 231-256",
+            "kind": "experiment",
+            "recirculation_length": 2.13,
+        },
     ],
     100: [
-        {"source": "Liu, Zheng & Sung (1998), J. Comput. Phys. 139, 35-57",
-         "kind": "numerical", "cd": 1.350, "cd_amplitude": 0.012, "cl_amplitude": 0.339,
-         "strouhal": 0.165},
-        {"source": "Braza, Chassaing & Ha Minh (1986), J. Fluid Mech. 165, 79-130",
-         "kind": "numerical", "cd": 1.364, "cd_amplitude": 0.015, "cl_amplitude": 0.25,
-         "strouhal": 0.16},
-        {"source": "Williamson (1988), Phys. Fluids 31, 2742-2744",
-         "kind": "experiment", "strouhal": 0.164},
+        {
+            "source": "Liu, Zheng & Sung (1998), J. Comput. Phys. 139, 35-57",
+            "kind": "numerical",
+            "cd": 1.350,
+            "cd_amplitude": 0.012,
+            "cl_amplitude": 0.339,
+            "strouhal": 0.165,
+        },
+        {
+            "source": "Braza, Chassaing & Ha Minh (1986), J. Fluid Mech. 165, 79-130",
+            "kind": "numerical",
+            "cd": 1.364,
+            "cd_amplitude": 0.015,
+            "cl_amplitude": 0.25,
+            "strouhal": 0.16,
+        },
+        {
+            "source": "Williamson (1988), Phys. Fluids 31, 2742-2744",
+            "kind": "experiment",
+            "strouhal": 0.164,
+        },
     ],
 }
 
@@ -172,15 +195,27 @@ def taylor_couette_torque(nu: float, omega: float, r1: float, r2: float) -> floa
 
 
 def _tc_bodies(r1, r2, ring, omega):
-    spin = PrescribedMotion(theta=lambda t: omega * t,
-                            rates=lambda t: (0.0, 0.0, omega, 0.0, 0.0, 0.0))
+    spin = PrescribedMotion(
+        theta=lambda t: omega * t, rates=lambda t: (0.0, 0.0, omega, 0.0, 0.0, 0.0)
+    )
     return [Body(Circle(r1), spin, name="inner"), Body(Annulus(r2, ring), name="outer")]
 
 
-def taylor_couette(n: int, *, r1: float = 0.5, r2: float = 1.0, ring: float = 1.3,
-                   half_width: float = 1.5, omega: float = 1.0, nu: float = 0.05,
-                   t_end: float = 10.0, cfl: float = 0.5, fourier: float | None = None,
-                   width: float = 1.0, return_profile: bool = False) -> dict:
+def taylor_couette(
+    n: int,
+    *,
+    r1: float = 0.5,
+    r2: float = 1.0,
+    ring: float = 1.3,
+    half_width: float = 1.5,
+    omega: float = 1.0,
+    nu: float = 0.05,
+    t_end: float = 10.0,
+    cfl: float = 0.5,
+    fourier: float | None = None,
+    width: float = 1.0,
+    return_profile: bool = False,
+) -> dict:
     """Taylor-Couette flow between two immersed cylinders, from rest to ``t_end``.
 
     The moment on the inner cylinder and the velocity in the gap at the end
@@ -255,16 +290,25 @@ def taylor_couette(n: int, *, r1: float = 0.5, r2: float = 1.0, ring: float = 1.
     if not (isinstance(n, int) and 8 <= n <= 4096):
         raise ValueError(f"n = {n!r} is not an integer in [8, 4096]")
     if not 0 < r1 < r2 < ring < half_width:
-        raise ValueError(f"radii must satisfy 0 < r1 < r2 < ring < half_width, got "
-                         f"{r1}, {r2}, {ring}, {half_width}")
+        raise ValueError(
+            f"radii must satisfy 0 < r1 < r2 < ring < half_width, got "
+            f"{r1}, {r2}, {ring}, {half_width}"
+        )
     if fourier is not None and not fourier > 0:
         raise ValueError(f"fourier = {fourier!r} is not in the allowed range (0, inf)")
     ax = uniform_axis(n, -half_width, half_width)
     grid = Grid(ax, ax)
     h = 2.0 * half_width / n
     dt = None if fourier is None else float(fourier) * h * h / nu
-    solver = Solver(grid, BoundaryConditions("wall", "wall", "wall", "wall"), nu, cfl=cfl,
-                    fourier=None, dt=dt, cfl_max=10.0)
+    solver = Solver(
+        grid,
+        BoundaryConditions("wall", "wall", "wall", "wall"),
+        nu,
+        cfl=cfl,
+        fourier=None,
+        dt=dt,
+        cfl_max=10.0,
+    )
     flow = ImmersedFlow(solver, _tc_bodies(r1, r2, ring, omega), width=width)
     s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
     torques = []
@@ -281,9 +325,14 @@ def taylor_couette(n: int, *, r1: float = 0.5, r2: float = 1.0, ring: float = 1.
     err = (ut - taylor_couette_exact(r[gap], r1, r2, omega)) / (omega * r1)
     k = int(0.9 * len(torques))
     out = {
-        "n": n, "h": h, "dt": float(s.dt_prev), "fourier": float(nu * s.dt_prev / h**2),
-        "steps": int(s.step), "t_end": float(s.t),
-        "torque": float(torques[-1]), "torque_exact": exact,
+        "n": n,
+        "h": h,
+        "dt": float(s.dt_prev),
+        "fourier": float(nu * s.dt_prev / h**2),
+        "steps": int(s.step),
+        "t_end": float(s.t),
+        "torque": float(torques[-1]),
+        "torque_exact": exact,
         "torque_error": float(torques[-1] / exact - 1.0),
         "torque_outer": float(flow.loads["outer"].moment),
         "torque_drift": float((torques[-1] - torques[k]) / exact),
@@ -338,7 +387,8 @@ def taylor_couette_convergence(ns=(32, 64, 128), **options) -> dict:
     runs = [taylor_couette(int(n), **options) for n in ns]
     h = [r["h"] for r in runs]
     return {
-        "n": [int(n) for n in ns], "runs": runs,
+        "n": [int(n) for n in ns],
+        "runs": runs,
         "order_torque": observed_orders(h, [abs(r["torque_error"]) for r in runs]),
         "order_profile_rms": observed_orders(h, [r["profile_rms_error"] for r in runs]),
         "order_profile_max": observed_orders(h, [r["profile_max_error"] for r in runs]),
@@ -346,8 +396,12 @@ def taylor_couette_convergence(ns=(32, 64, 128), **options) -> dict:
 
 
 # ---- cylinder in a stream -------------------------------------------------------------
-def spin_pulse(amplitude: float = 0.5, start: float = 2.0, duration: float = 2.0,
-               position: tuple[float, float] = (0.0, 0.0)) -> PrescribedMotion:
+def spin_pulse(
+    amplitude: float = 0.5,
+    start: float = 2.0,
+    duration: float = 2.0,
+    position: tuple[float, float] = (0.0, 0.0),
+) -> PrescribedMotion:
     """Fixed cylinder turned briefly: ``omega = amplitude sin^2(pi (t - start)/duration)``.
 
     Used to break the symmetry of the start-up wake, so that shedding sets in
@@ -368,8 +422,14 @@ def spin_pulse(amplitude: float = 0.5, start: float = 2.0, duration: float = 2.0
         p = phase(t)
         if p <= 0.0 or p >= 1.0:
             return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-        return (0.0, 0.0, a * math.sin(math.pi * p) ** 2, 0.0, 0.0,
-                a * math.pi / tau * math.sin(2 * math.pi * p))
+        return (
+            0.0,
+            0.0,
+            a * math.sin(math.pi * p) ** 2,
+            0.0,
+            0.0,
+            a * math.pi / tau * math.sin(2 * math.pi * p),
+        )
 
     return PrescribedMotion(x=x0, y=y0, theta=theta, rates=rates)
 
@@ -440,7 +500,7 @@ def shedding_statistics(t, cd, cl, cycles: int) -> dict | None:
     x = _upward_crossings(t, cl, 1e-3)
     if len(x) < cycles + 1:
         return None
-    x = x[-(cycles + 1):]
+    x = x[-(cycles + 1) :]
     periods = np.diff(x)
     w = (t >= x[0]) & (t <= x[-1])
     amps = []
@@ -537,19 +597,31 @@ def recirculation_length(solver: Solver, state, centre=(0.0, 0.0), radius: float
 def _per_diameter(resolution) -> int:
     if isinstance(resolution, str):
         if resolution not in CYLINDER_RESOLUTIONS:
-            raise ValueError(f"resolution = {resolution!r} is not one of "
-                             f"{sorted(CYLINDER_RESOLUTIONS)} or a number of cells per diameter")
+            raise ValueError(
+                f"resolution = {resolution!r} is not one of "
+                f"{sorted(CYLINDER_RESOLUTIONS)} or a number of cells per diameter"
+            )
         return CYLINDER_RESOLUTIONS[resolution]
     return int(resolution)
 
 
-def run_cylinder(re: float, resolution: str | int = "default", *, cycles: int = 20,
-                 t_max: float | None = None, progress: bool = False,
-                 shift: tuple[float, float] = (0.0, 0.0), perturb: bool | None = None,
-                 steady_tol: float = 3e-5, check_interval: float = 1.0,
-                 courant: float | None = 0.25,
-                 history: bool = False, keep_flow: bool = False, callback=None,
-                 domain: tuple[float, float, float, float] | None = None) -> dict:
+def run_cylinder(
+    re: float,
+    resolution: str | int = "default",
+    *,
+    cycles: int = 20,
+    t_max: float | None = None,
+    progress: bool = False,
+    shift: tuple[float, float] = (0.0, 0.0),
+    perturb: bool | None = None,
+    steady_tol: float = 3e-5,
+    check_interval: float = 1.0,
+    courant: float | None = 0.25,
+    history: bool = False,
+    keep_flow: bool = False,
+    callback=None,
+    domain: tuple[float, float, float, float] | None = None,
+) -> dict:
     """Flow past the fixed cylinder of :func:`~nhswim.cfd.cylinder_setup`.
 
     The drag and lift histories are reduced by :func:`shedding_statistics`
@@ -653,9 +725,9 @@ def run_cylinder(re: float, resolution: str | int = "default", *, cycles: int = 
     h = 1.0 / per_d
     centre = (float(shift[0]) * h, float(shift[1]) * h)
     motion = spin_pulse(position=centre) if perturb else PrescribedMotion(*centre)
-    solver, flow, s = cylinder_setup(re, resolution, motion=motion,
-                                     dt=None if courant is None else courant * h,
-                                     domain=domain)
+    solver, flow, s = cylinder_setup(
+        re, resolution, motion=motion, dt=None if courant is None else courant * h, domain=domain
+    )
     tt, cds, cls = [], [], []
     t_wall, t_cpu = _time.perf_counter(), _time.process_time()
     u_last, t_last, rate, converged = s.u.copy(), 0.0, math.inf, False
@@ -669,8 +741,11 @@ def run_cylinder(re: float, resolution: str | int = "default", *, cycles: int = 
         if callback is not None:
             callback(flow, s)
         if progress and s.t >= next_report:
-            print(f"re {re:g} {resolution}: t = {s.t:7.2f} step {s.step} cd = {cds[-1]:.4f} "
-                  f"cl = {cls[-1]:+.4f} ({_time.perf_counter() - t_wall:.0f} s)", file=sys.stderr)
+            print(
+                f"re {re:g} {resolution}: t = {s.t:7.2f} step {s.step} cd = {cds[-1]:.4f} "
+                f"cl = {cls[-1]:+.4f} ({_time.perf_counter() - t_wall:.0f} s)",
+                file=sys.stderr,
+            )
             next_report += 10.0
         if s.t - t_last >= check_interval - 1e-9:
             rate = float(np.abs(s.u - u_last).max()) / (s.t - t_last)
@@ -691,31 +766,55 @@ def run_cylinder(re: float, resolution: str | int = "default", *, cycles: int = 
     if shedding:
         stats = shedding_statistics(t_a, cd_a, cl_a, max(1, cycles // 2))
     out = {
-        "re": re, "resolution": resolution, "cells_per_diameter": per_d,
-        "ncells": solver.grid.ncells, "grid": solver.grid.describe(),
+        "re": re,
+        "resolution": resolution,
+        "cells_per_diameter": per_d,
+        "ncells": solver.grid.ncells,
+        "grid": solver.grid.describe(),
         "blockage": 1.0 / (solver.grid.y.hi - solver.grid.y.lo),
         "domain": list(CYLINDER_DOMAIN if domain is None else map(float, domain)),
-        "t_end": float(s.t), "steps": int(s.step), "wall_time_s": float(wall),
+        "t_end": float(s.t),
+        "steps": int(s.step),
+        "wall_time_s": float(wall),
         "cpu_time_s": float(cpu),
-        "dt": float(s.dt_prev), "shift": [float(shift[0]), float(shift[1])],
-        "perturbation": ({"kind": "spin pulse", "omega": "0.5 sin^2(pi (t - 2)/2)",
-                          "interval": [2.0, 4.0]} if perturb else None),
-        "steady_rate": rate, "courant_max": float(cmax),
+        "dt": float(s.dt_prev),
+        "shift": [float(shift[0]), float(shift[1])],
+        "perturbation": (
+            {"kind": "spin pulse", "omega": "0.5 sin^2(pi (t - 2)/2)", "interval": [2.0, 4.0]}
+            if perturb
+            else None
+        ),
+        "steady_rate": rate,
+        "courant_max": float(cmax),
         "fourier": float(solver.nu * s.dt_prev * per_d**2),
     }
     if stats is not None:
-        out.update(cd_mean=stats["cd_mean"], cl_amplitude=stats["cl_amplitude"],
-                   strouhal=stats["strouhal"], recirculation_length=None,
-                   cd_amplitude=stats["cd_amplitude"], strouhal_spread=stats["strouhal_spread"],
-                   cl_amplitude_drift=stats["cl_amplitude_drift"], window=stats["window"],
-                   cycles_averaged=stats["cycles"], converged=True)
+        out.update(
+            cd_mean=stats["cd_mean"],
+            cl_amplitude=stats["cl_amplitude"],
+            strouhal=stats["strouhal"],
+            recirculation_length=None,
+            cd_amplitude=stats["cd_amplitude"],
+            strouhal_spread=stats["strouhal_spread"],
+            cl_amplitude_drift=stats["cl_amplitude_drift"],
+            window=stats["window"],
+            cycles_averaged=stats["cycles"],
+            converged=True,
+        )
     else:
         # steady, or too few lift periods by t_max (converged False): the last state
-        out.update(cd_mean=float(cd_a[-1]), cl_amplitude=float(abs(cl_a[-1])), strouhal=None,
-                   recirculation_length=(None if shedding
-                                         else recirculation_length(solver, s, centre)),
-                   cd_amplitude=None, strouhal_spread=None, cl_amplitude_drift=None,
-                   window=None, cycles_averaged=0, converged=converged)
+        out.update(
+            cd_mean=float(cd_a[-1]),
+            cl_amplitude=float(abs(cl_a[-1])),
+            strouhal=None,
+            recirculation_length=(None if shedding else recirculation_length(solver, s, centre)),
+            cd_amplitude=None,
+            strouhal_spread=None,
+            cl_amplitude_drift=None,
+            window=None,
+            cycles_averaged=0,
+            converged=converged,
+        )
     if history:
         out["history"] = {"t": t_a, "cd": cd_a, "cl": cl_a}
     if keep_flow:
@@ -723,8 +822,14 @@ def run_cylinder(re: float, resolution: str | int = "default", *, cycles: int = 
     return out
 
 
-def cylinder_flow(re: float, resolution: str | int = "default", *, cycles: int = 20,
-                  t_max: float | None = None, progress: bool = False) -> dict:
+def cylinder_flow(
+    re: float,
+    resolution: str | int = "default",
+    *,
+    cycles: int = 20,
+    t_max: float | None = None,
+    progress: bool = False,
+) -> dict:
     """Drag, lift and shedding frequency of the flow past a fixed circular cylinder.
 
     Steady flows (``re < RE_CRITICAL``) run from the uniform stream until
@@ -785,8 +890,14 @@ def cylinder_flow(re: float, resolution: str | int = "default", *, cycles: int =
     return run_cylinder(re, resolution, cycles=cycles, t_max=t_max, progress=progress)
 
 
-def shift_study(re: float = 40.0, resolution: str | int = "coarse", shifts=None, *,
-                t_end: float | None = None, **options) -> dict:
+def shift_study(
+    re: float = 40.0,
+    resolution: str | int = "coarse",
+    shifts=None,
+    *,
+    t_end: float | None = None,
+    **options,
+) -> dict:
     """Drag of the cylinder displaced by fractions of a cell.
 
     One :func:`run_cylinder` per offset; a method insensitive to where the
@@ -844,16 +955,25 @@ def shift_study(re: float = 40.0, resolution: str | int = "coarse", shifts=None,
             opts.update(t_max=t_end, steady_tol=0.0)
         runs.append(run_cylinder(re, resolution, shift=tuple(sh), **opts))
     cd = np.array([r["cd_mean"] for r in runs])
-    return {"re": float(re), "resolution": resolution, "shifts": [list(map(float, s))
-                                                                  for s in shifts],
-            "cd": cd.tolist(), "recirculation_length": [r["recirculation_length"] for r in runs],
-            "cd_range": float(cd.max() - cd.min()), "cd_mean": float(cd.mean()),
-            "t_end": [r["t_end"] for r in runs]}
+    return {
+        "re": float(re),
+        "resolution": resolution,
+        "shifts": [list(map(float, s)) for s in shifts],
+        "cd": cd.tolist(),
+        "recirculation_length": [r["recirculation_length"] for r in runs],
+        "cd_range": float(cd.max() - cd.min()),
+        "cd_mean": float(cd.mean()),
+        "t_end": [r["t_end"] for r in runs],
+    }
 
 
-def cv_comparison(re: float = 100.0, resolution: str | int = "default", *,
-                  develop_cycles: int = 10, boxes=((-1.0, 1.5, -1.25, 1.25),
-                                                   (-0.75, 2.5, -1.0, 1.0))) -> dict:
+def cv_comparison(
+    re: float = 100.0,
+    resolution: str | int = "default",
+    *,
+    develop_cycles: int = 10,
+    boxes=((-1.0, 1.5, -1.25, 1.25), (-0.75, 2.5, -1.0, 1.0)),
+) -> dict:
     """Forcing (Uhlmann) load against control-volume loads over one shedding period.
 
     The flow is developed for ``develop_cycles`` lift periods by
@@ -931,13 +1051,26 @@ def cv_comparison(re: float = 100.0, resolution: str | int = "default", *,
     per_box = []
     for c, series in zip(cvs, cv, strict=True):
         d = np.array(series) - ib_a
-        per_box.append({"box": list(c.box), "rms_cd": float(np.sqrt(np.mean(d[:, 0] ** 2))),
-                        "rms_cl": float(np.sqrt(np.mean(d[:, 1] ** 2))),
-                        "max_cd": float(np.abs(d[:, 0]).max()),
-                        "max_cl": float(np.abs(d[:, 1]).max())})
+        per_box.append(
+            {
+                "box": list(c.box),
+                "rms_cd": float(np.sqrt(np.mean(d[:, 0] ** 2))),
+                "rms_cl": float(np.sqrt(np.mean(d[:, 1] ** 2))),
+                "max_cd": float(np.abs(d[:, 0]).max()),
+                "max_cl": float(np.abs(d[:, 1]).max()),
+            }
+        )
     cv0 = np.array(cv[0])
-    return {"re": float(re), "resolution": resolution, "period": period,
-            "t": np.round(tt, 6).tolist(), "cd_ib": ib_a[:, 0].tolist(),
-            "cl_ib": ib_a[:, 1].tolist(), "cd_cv": cv0[:, 0].tolist(),
-            "cl_cv": cv0[:, 1].tolist(), "boxes_rms": per_box,
-            "cd_rms_signal": float(np.std(ib_a[:, 0])), "cl_rms_signal": float(np.std(ib_a[:, 1]))}
+    return {
+        "re": float(re),
+        "resolution": resolution,
+        "period": period,
+        "t": np.round(tt, 6).tolist(),
+        "cd_ib": ib_a[:, 0].tolist(),
+        "cl_ib": ib_a[:, 1].tolist(),
+        "cd_cv": cv0[:, 0].tolist(),
+        "cl_cv": cv0[:, 1].tolist(),
+        "boxes_rms": per_box,
+        "cd_rms_signal": float(np.std(ib_a[:, 0])),
+        "cl_rms_signal": float(np.std(ib_a[:, 1])),
+    }

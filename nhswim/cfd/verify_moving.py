@@ -35,10 +35,19 @@ from nhswim.cfd.boundary import BoundaryConditions
 from nhswim.cfd.grid import Axis, Grid, stretched_axis
 from nhswim.cfd.motion import PrescribedMotion
 
-__all__ = ["DUTSCH_1998", "box_grid", "towed_cylinder_setup", "galilean_check", "cell_average",
-           "morison_coefficients", "oscillating_cylinder", "accelerating_cylinder",
-           "flat_plate_added_inertia",
-           "pitching_plate", "cycle_statistics"]
+__all__ = [
+    "DUTSCH_1998",
+    "box_grid",
+    "towed_cylinder_setup",
+    "galilean_check",
+    "cell_average",
+    "morison_coefficients",
+    "oscillating_cylinder",
+    "accelerating_cylinder",
+    "flat_plate_added_inertia",
+    "pitching_plate",
+    "cycle_statistics",
+]
 
 #: Morison coefficients of the in-line force, Re = 100, KC = 5, from
 #: Dütsch et al. (1998): drag ``cd`` and inertia ``ci`` of
@@ -56,8 +65,13 @@ def _axis(lo: float, hi: float, flo: float, fhi: float, d: float, ratio: float) 
     return stretched_axis(int(n), lo, hi, flo, fhi, d)
 
 
-def box_grid(domain: tuple[float, float, float, float], fine: tuple[float, float, float, float],
-             spacing: float, *, ratio: float = 1.06) -> Grid:
+def box_grid(
+    domain: tuple[float, float, float, float],
+    fine: tuple[float, float, float, float],
+    spacing: float,
+    *,
+    ratio: float = 1.06,
+) -> Grid:
     """Grid with a uniform fine box and geometric growth to the domain's sides.
 
     Parameters
@@ -116,12 +130,12 @@ def towed_cylinder_setup(re: float, per_d: int, tow: float, dt: float, *, speed:
     from nhswim.cfd.coupling import ImmersedFlow
     from nhswim.cfd.solver import Solver
 
-    grid = box_grid((-(tow + 10.0), 30.0, -15.0, 15.0), (-(tow + 1.0), 4.0, -1.5, 1.5),
-                    1.0 / per_d)
+    grid = box_grid((-(tow + 10.0), 30.0, -15.0, 15.0), (-(tow + 1.0), 4.0, -1.5, 1.5), 1.0 / per_d)
     bc = BoundaryConditions(west="slip", east="slip", south="slip", north="slip")
     solver = Solver(grid, bc, speed / re, dt=dt)
-    motion = PrescribedMotion(x=lambda t: -speed * t,
-                              rates=lambda t: (-speed, 0.0, 0.0, 0.0, 0.0, 0.0))
+    motion = PrescribedMotion(
+        x=lambda t: -speed * t, rates=lambda t: (-speed, 0.0, 0.0, 0.0, 0.0, 0.0)
+    )
     flow = ImmersedFlow(solver, [Body(Circle(0.5), motion, name="cylinder")])
     state = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
     return solver, flow, state
@@ -153,13 +167,20 @@ def cell_average(q: np.ndarray, per_d: int, dt: float, speed: float = 1.0) -> np
     out = np.full(len(q), np.nan)
     if len(q) >= m:
         c = np.convolve(np.asarray(q, float), np.ones(m) / m, mode="valid")
-        out[m // 2:m // 2 + len(c)] = c
+        out[m // 2 : m // 2 + len(c)] = c
     return out
 
 
-def galilean_check(re: float = 100.0, per_d: int = 16, t_end: float = 6.0, *,
-                   refined: int | None = None, courant: float = 0.2,
-                   t_skip: float = 0.5, control_volume: bool = False) -> dict:
+def galilean_check(
+    re: float = 100.0,
+    per_d: int = 16,
+    t_end: float = 6.0,
+    *,
+    refined: int | None = None,
+    courant: float = 0.2,
+    t_skip: float = 0.5,
+    control_volume: bool = False,
+) -> dict:
     """Drag history of a towed cylinder against the fixed cylinder in a stream.
 
     Both start impulsively at ``t = 0`` with fixed, equal time steps
@@ -245,38 +266,61 @@ def galilean_check(re: float = 100.0, per_d: int = 16, t_end: float = 6.0, *,
     win = (t >= t_skip - 1e-12) & np.isfinite(avg_f)
     late = win & (t >= 0.5 * t_end)
     diff = cd_towed[win] - cd_fixed[win]
-    out = {"re": re, "per_d": per_d, "t_end": t_end, "dt": dt, "t_skip": t_skip,
-           "cells_fixed": flow_f.solver.grid.ncells, "cells_towed": flow_t.solver.grid.ncells,
-           "t": t.tolist(), "cd_fixed": cd_fixed.tolist(), "cd_towed": cd_towed.tolist(),
-           "max_diff": float(np.max(np.abs(diff))), "rms_diff": float(np.sqrt(np.mean(diff**2))),
-           "max_diff_averaged": float(np.max(np.abs(avg_t[win] - avg_f[win]))),
-           "max_diff_late": float(np.max(np.abs(avg_t[late] - avg_f[late]))),
-           "noise_towed": float(np.max(np.abs(cd_towed[win] - avg_t[win]))),
-           "noise_fixed": float(np.max(np.abs(cd_fixed[win] - avg_f[win]))),
-           "cd_end_fixed": float(cd_fixed[-1]), "cd_end_towed": float(cd_towed[-1]),
-           "cd_towed_reported": cd_reported.tolist(),
-           "max_diff_reported": float(np.max(np.abs(cd_reported[win] - cd_fixed[win])))}
+    out = {
+        "re": re,
+        "per_d": per_d,
+        "t_end": t_end,
+        "dt": dt,
+        "t_skip": t_skip,
+        "cells_fixed": flow_f.solver.grid.ncells,
+        "cells_towed": flow_t.solver.grid.ncells,
+        "t": t.tolist(),
+        "cd_fixed": cd_fixed.tolist(),
+        "cd_towed": cd_towed.tolist(),
+        "max_diff": float(np.max(np.abs(diff))),
+        "rms_diff": float(np.sqrt(np.mean(diff**2))),
+        "max_diff_averaged": float(np.max(np.abs(avg_t[win] - avg_f[win]))),
+        "max_diff_late": float(np.max(np.abs(avg_t[late] - avg_f[late]))),
+        "noise_towed": float(np.max(np.abs(cd_towed[win] - avg_t[win]))),
+        "noise_fixed": float(np.max(np.abs(cd_fixed[win] - avg_f[win]))),
+        "cd_end_fixed": float(cd_fixed[-1]),
+        "cd_end_towed": float(cd_towed[-1]),
+        "cd_towed_reported": cd_reported.tolist(),
+        "max_diff_reported": float(np.max(np.abs(cd_reported[win] - cd_fixed[win]))),
+    }
     if box is not None:
         cv = cd_cv
         avg_cv = cell_average(cv, per_d, dt)
-        out.update(cd_towed_cv=cv.tolist(),
-                   noise_towed_cv=float(np.max(np.abs(cv[win] - avg_cv[win]))),
-                   max_diff_cv=float(np.max(np.abs(cv[win] - cd_fixed[win]))))
+        out.update(
+            cd_towed_cv=cv.tolist(),
+            noise_towed_cv=float(np.max(np.abs(cv[win] - avg_cv[win]))),
+            max_diff_cv=float(np.max(np.abs(cv[win] - cd_fixed[win]))),
+        )
     if refined is not None:
         refined = _check_int("refined", refined, 8, 96)
         n2, dt2 = _fixed_steps(t_end, courant / refined)
         _, flow_r, s_r = cylinder_setup(re, refined, dt=dt2)
         t2, cd2 = _drag_history(flow_r, s_r, n2, dt2)[:2]
         cd_r = np.interp(t, t2, cd2)
-        out.update(refined=refined, cd_refined=cd_r.tolist(),
-                   max_diff_refinement=float(np.max(np.abs(cd_r[win] - cd_fixed[win]))))
+        out.update(
+            refined=refined,
+            cd_refined=cd_r.tolist(),
+            max_diff_refinement=float(np.max(np.abs(cd_r[win] - cd_fixed[win]))),
+        )
     return out
 
 
 # ---- 2. in-line oscillating cylinder ----------------------------------------------------------
-def morison_coefficients(t: np.ndarray, force: np.ndarray, velocity: np.ndarray,
-                         acceleration: np.ndarray, *, diameter: float = 1.0,
-                         u_max: float = 1.0, omega: float) -> tuple[float, float]:
+def morison_coefficients(
+    t: np.ndarray,
+    force: np.ndarray,
+    velocity: np.ndarray,
+    acceleration: np.ndarray,
+    *,
+    diameter: float = 1.0,
+    u_max: float = 1.0,
+    omega: float,
+) -> tuple[float, float]:
     """Drag and inertia coefficients of an in-line force over whole periods.
 
     For ``F = -C_d D |u| u / 2 - C_i (pi D^2/4) du/dt`` (per unit density),
@@ -340,9 +384,16 @@ def morison_coefficients(t: np.ndarray, force: np.ndarray, velocity: np.ndarray,
     return cd, ci
 
 
-def oscillating_cylinder(per_d: int = 16, periods: int = 5, *, re: float = 100.0,
-                         kc: float = 5.0, courant: float = 0.25, half: float = 15.0,
-                         control_volume: bool = False) -> dict:
+def oscillating_cylinder(
+    per_d: int = 16,
+    periods: int = 5,
+    *,
+    re: float = 100.0,
+    kc: float = 5.0,
+    courant: float = 0.25,
+    half: float = 15.0,
+    control_volume: bool = False,
+) -> dict:
     """In-line oscillating cylinder in fluid at rest (Dütsch et al. 1998).
 
     ``x(t) = -A sin(2 pi f t)``, ``D = U_m = 1``, ``KC = U_m/(f D)`` so that
@@ -415,8 +466,10 @@ def oscillating_cylinder(per_d: int = 16, periods: int = 5, *, re: float = 100.0
     kc = _check_pos("kc", kc, 20.0 + 1e-9)
     half = _check_pos("half", half, 100.0)
     if half < 3.0 + kc / (2 * math.pi) + 2.0:
-        raise ValueError(f"half = {half!r} is too small for KC = {kc}: need at least "
-                         f"{3.0 + kc / (2 * math.pi) + 2.0:.3g}")
+        raise ValueError(
+            f"half = {half!r} is too small for KC = {kc}: need at least "
+            f"{3.0 + kc / (2 * math.pi) + 2.0:.3g}"
+        )
     f = 1.0 / kc
     period, omega, amp = kc, 2 * math.pi * f, kc / (2 * math.pi)
     n_per, dt = _fixed_steps(period, courant / per_d)
@@ -425,8 +478,14 @@ def oscillating_cylinder(per_d: int = 16, periods: int = 5, *, re: float = 100.0
     solver = Solver(grid, bc, 1.0 / re, dt=dt)
 
     def rates(t):
-        return (-amp * omega * math.cos(omega * t), 0.0, 0.0,
-                amp * omega**2 * math.sin(omega * t), 0.0, 0.0)
+        return (
+            -amp * omega * math.cos(omega * t),
+            0.0,
+            0.0,
+            amp * omega**2 * math.sin(omega * t),
+            0.0,
+            0.0,
+        )
 
     motion = PrescribedMotion(x=lambda t: -amp * math.sin(omega * t), rates=rates)
     flow = ImmersedFlow(solver, [Body(Circle(0.5), motion, name="cylinder")])
@@ -459,17 +518,37 @@ def oscillating_cylinder(per_d: int = 16, periods: int = 5, *, re: float = 100.0
     extra = {}
     if cv is not None:
         cd_cv, ci_cv = morison_coefficients(t[last], fcv[last], u[last], a[last], omega=omega)
-        extra = {"fx_cv": fcv.tolist(), "cd_cv": cd_cv, "ci_cv": ci_cv,
-                 "cv_diff_reported": float(np.max(np.abs(frep[last] - fcv[last])) / amp_f),
-                 "cv_diff": float(np.max(np.abs(fx[last] - fcv[last])) / amp_f)}
+        extra = {
+            "fx_cv": fcv.tolist(),
+            "cd_cv": cd_cv,
+            "ci_cv": ci_cv,
+            "cv_diff_reported": float(np.max(np.abs(frep[last] - fcv[last])) / amp_f),
+            "cv_diff": float(np.max(np.abs(fx[last] - fcv[last])) / amp_f),
+        }
     cd_rep, ci_rep = morison_coefficients(t[last], frep[last], u[last], a[last], omega=omega)
-    return extra | {"cd_reported": cd_rep, "ci_reported": ci_rep,
-                    "re": re, "kc": kc, "per_d": per_d, "periods": periods, "dt": dt,
-            "steps_per_period": n_per, "cells": grid.ncells, "shape": list(grid.shape),
-            "half_width": half, "t": t.tolist(), "fx": fx.tolist(), "fy": fy.tolist(),
-            "cd": cds, "ci": cis, "cd_last": cds[-1], "ci_last": cis[-1],
-            "morison_rms": rms, "force_amplitude": float(amp_f),
-            "cl_max": float(2.0 * np.max(np.abs(fy[last])))}
+    return extra | {
+        "cd_reported": cd_rep,
+        "ci_reported": ci_rep,
+        "re": re,
+        "kc": kc,
+        "per_d": per_d,
+        "periods": periods,
+        "dt": dt,
+        "steps_per_period": n_per,
+        "cells": grid.ncells,
+        "shape": list(grid.shape),
+        "half_width": half,
+        "t": t.tolist(),
+        "fx": fx.tolist(),
+        "fy": fy.tolist(),
+        "cd": cds,
+        "ci": cis,
+        "cd_last": cds[-1],
+        "ci_last": cis[-1],
+        "morison_rms": rms,
+        "force_amplitude": float(amp_f),
+        "cl_max": float(2.0 * np.max(np.abs(fy[last]))),
+    }
 
 
 def _control_volume(flow, box):
@@ -479,8 +558,15 @@ def _control_volume(flow, box):
 
 
 # ---- 4. accelerating cylinder: forcing against control volume ---------------------------------
-def accelerating_cylinder(per_d: int = 16, *, accel: float = 1.0, t_accel: float = 1.0,
-                          t_end: float = 1.5, re: float = 100.0, courant: float = 0.2) -> dict:
+def accelerating_cylinder(
+    per_d: int = 16,
+    *,
+    accel: float = 1.0,
+    t_accel: float = 1.0,
+    t_end: float = 1.5,
+    re: float = 100.0,
+    courant: float = 0.2,
+) -> dict:
     """Cylinder accelerated from rest along ``-x`` in fluid at rest: forcing vs control volume.
 
     ``u(t) = -accel * min(t, t_accel)`` (``D = 1``); ``Re = accel t_accel D / nu``.
@@ -553,8 +639,10 @@ def accelerating_cylinder(per_d: int = 16, *, accel: float = 1.0, t_accel: float
     t_end = _check_pos("t_end", t_end, 10.0)
     re = _check_pos("re", re, 1000.0 + 1e-9)
     if 0.5 * accel * t_accel**2 + accel * t_accel * max(0.0, t_end - t_accel) > 1.9:
-        raise ValueError("accel, t_accel, t_end move the cylinder more than 1.9 D; the tank's "
-                         "fine box holds only that much")
+        raise ValueError(
+            "accel, t_accel, t_end move the cylinder more than 1.9 D; the tank's "
+            "fine box holds only that much"
+        )
     u_max = accel * t_accel
     n, dt = _fixed_steps(t_end, courant / (per_d * u_max))
     grid = box_grid((-12.0, 12.0, -12.0, 12.0), (-3.0, 2.0, -1.5, 1.5), 1.0 / per_d)
@@ -568,8 +656,9 @@ def accelerating_cylinder(per_d: int = 16, *, accel: float = 1.0, t_accel: float
     def rates(t):
         return (-accel * min(t, t_accel), 0.0, 0.0, -accel if t < t_accel else 0.0, 0.0, 0.0)
 
-    flow = ImmersedFlow(solver, [Body(Circle(0.5), PrescribedMotion(x=x, rates=rates),
-                                      name="cylinder")])
+    flow = ImmersedFlow(
+        solver, [Body(Circle(0.5), PrescribedMotion(x=x, rates=rates), name="cylinder")]
+    )
     s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
     cv = _control_volume(flow, (-2.5, 1.5, -1.25, 1.25))
     t, fib, fcv = np.empty(n), np.empty(n), np.empty(n)
@@ -590,13 +679,25 @@ def accelerating_cylinder(per_d: int = 16, *, accel: float = 1.0, t_accel: float
             left = np.polyval(np.polyfit(t[wl], f[wl], 2), t_accel)
             right = np.polyval(np.polyfit(t[wr], f[wr], 2), t_accel)
             jump[name] = float((left - right) / f_am)
-    return {"per_d": per_d, "accel": accel, "t_accel": t_accel, "t_end": t_end, "re": re,
-            "dt": dt, "cells": grid.ncells, "t": t.tolist(), "fx_ib": fib.tolist(),
-            "fx_cv": fcv.tolist(), "added_mass_force": f_am, "skip": skip,
-            "max_diff_accel": float(diff[acc].max()),
-            "max_diff_steady": float(diff[after].max()) if after.any() else 0.0,
-            "max_diff_startup": float(diff[start].max()),
-            "jump_over_added_ib": jump.get("ib"), "jump_over_added_cv": jump.get("cv")}
+    return {
+        "per_d": per_d,
+        "accel": accel,
+        "t_accel": t_accel,
+        "t_end": t_end,
+        "re": re,
+        "dt": dt,
+        "cells": grid.ncells,
+        "t": t.tolist(),
+        "fx_ib": fib.tolist(),
+        "fx_cv": fcv.tolist(),
+        "added_mass_force": f_am,
+        "skip": skip,
+        "max_diff_accel": float(diff[acc].max()),
+        "max_diff_steady": float(diff[after].max()) if after.any() else 0.0,
+        "max_diff_startup": float(diff[start].max()),
+        "jump_over_added_ib": jump.get("ib"),
+        "jump_over_added_cv": jump.get("cv"),
+    }
 
 
 # ---- 3. pitching plate -----------------------------------------------------------------------
@@ -662,14 +763,23 @@ def cycle_statistics(t: np.ndarray, q: np.ndarray, period: float) -> dict:
 
 
 def _relative_changes(values: list[float], last: int) -> list[float]:
-    v = np.asarray(values[-(last + 1):])
+    v = np.asarray(values[-(last + 1) :])
     return (np.abs(np.diff(v)) / np.abs(v[1:])).tolist()
 
 
-def pitching_plate(per_chord: int = 32, cycles: int = 10, *, amplitude: float = 0.3,
-                   period: float = 1.0, chord: float = 0.5, thickness: float = 0.05,
-                   speed: float = 0.5, re: float = 500.0, courant: float = 0.25,
-                   last: int | None = None) -> dict:
+def pitching_plate(
+    per_chord: int = 32,
+    cycles: int = 10,
+    *,
+    amplitude: float = 0.3,
+    period: float = 1.0,
+    chord: float = 0.5,
+    thickness: float = 0.05,
+    speed: float = 0.5,
+    re: float = 500.0,
+    courant: float = 0.25,
+    last: int | None = None,
+) -> dict:
     """Flat plate with rounded ends pitching about its leading-edge centre.
 
     ``theta(t) = amplitude sin(2 pi t / period)`` about the centre of the
@@ -779,8 +889,14 @@ def pitching_plate(per_chord: int = 32, cycles: int = 10, *, amplitude: float = 
     solver = Solver(grid, bc, u_ref * c / re, inflow=speed, dt=dt)
 
     def rates(t):
-        return (0.0, 0.0, amplitude * omega * math.cos(omega * t), 0.0, 0.0,
-                -amplitude * omega**2 * math.sin(omega * t))
+        return (
+            0.0,
+            0.0,
+            amplitude * omega * math.cos(omega * t),
+            0.0,
+            0.0,
+            -amplitude * omega**2 * math.sin(omega * t),
+        )
 
     motion = PrescribedMotion(theta=lambda t: amplitude * math.sin(omega * t), rates=rates)
     start = 0.5 * thickness  # leading-edge semicircle centred at the pivot
@@ -807,20 +923,46 @@ def pitching_plate(per_chord: int = 32, cycles: int = 10, *, amplitude: float = 
         pin[k] = float(np.max(np.abs(s.p[ib[sel], jb[sel]])))
     alpha = -amplitude * omega**2 * np.sin(omega * t)
     lastc = t > (cycles - 1) * period + 1e-9
-    inertia = -float(np.trapezoid(mom[lastc] * alpha[lastc], t[lastc])
-                     / np.trapezoid(alpha[lastc] ** 2, t[lastc]))
-    stats = {name: cycle_statistics(t, q, period) for name, q in
-             (("moment", mom), ("fy", fy), ("p_max", pmax), ("p_near", pnear),
-              ("p_inside", pin))}
-    out = {"per_chord": per_chord, "cycles": cycles, "amplitude": amplitude, "period": period,
-           "chord": c, "thickness": thickness, "speed": speed, "re": re, "nu": u_ref * c / re,
-           "dt": dt, "steps_per_period": n_per, "cells": grid.ncells, "shape": list(grid.shape),
-           "t": t.tolist(), "moment": mom.tolist(), "fy": fy.tolist(), "p_max": pmax.tolist(),
-           "p_near": pnear.tolist(), "p_inside": pin.tolist(), "cycle": stats,
-           "moment_change": _relative_changes(stats["moment"]["amplitude"], last),
-           "p_max_change": _relative_changes(stats["p_max"]["max_abs"], last),
-           "p_near_change": _relative_changes(stats["p_near"]["max_abs"], last),
-           "p_inside_change": _relative_changes(stats["p_inside"]["max_abs"], last),
-           "moment_inertia": inertia,
-           "added_inertia_potential": flat_plate_added_inertia(c, 0.5 * c - start)}
+    inertia = -float(
+        np.trapezoid(mom[lastc] * alpha[lastc], t[lastc])
+        / np.trapezoid(alpha[lastc] ** 2, t[lastc])
+    )
+    stats = {
+        name: cycle_statistics(t, q, period)
+        for name, q in (
+            ("moment", mom),
+            ("fy", fy),
+            ("p_max", pmax),
+            ("p_near", pnear),
+            ("p_inside", pin),
+        )
+    }
+    out = {
+        "per_chord": per_chord,
+        "cycles": cycles,
+        "amplitude": amplitude,
+        "period": period,
+        "chord": c,
+        "thickness": thickness,
+        "speed": speed,
+        "re": re,
+        "nu": u_ref * c / re,
+        "dt": dt,
+        "steps_per_period": n_per,
+        "cells": grid.ncells,
+        "shape": list(grid.shape),
+        "t": t.tolist(),
+        "moment": mom.tolist(),
+        "fy": fy.tolist(),
+        "p_max": pmax.tolist(),
+        "p_near": pnear.tolist(),
+        "p_inside": pin.tolist(),
+        "cycle": stats,
+        "moment_change": _relative_changes(stats["moment"]["amplitude"], last),
+        "p_max_change": _relative_changes(stats["p_max"]["max_abs"], last),
+        "p_near_change": _relative_changes(stats["p_near"]["max_abs"], last),
+        "p_inside_change": _relative_changes(stats["p_inside"]["max_abs"], last),
+        "moment_inertia": inertia,
+        "added_inertia_potential": flat_plate_added_inertia(c, 0.5 * c - start),
+    }
     return out

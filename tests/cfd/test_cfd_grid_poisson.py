@@ -30,9 +30,10 @@ def test_stretched_axis_has_fine_region_and_smooth_growth():
     assert ax.max_ratio < 1.06
 
 
-@pytest.mark.parametrize("name, nx, ny, dmin", [("R1", 1000, 700, 0.0012),
-                                                ("R2", 1600, 1100, 0.0007),
-                                                ("R3", 2000, 1500, 0.0003)])
+@pytest.mark.parametrize(
+    "name, nx, ny, dmin",
+    [("R1", 1000, 700, 0.0012), ("R2", 1600, 1100, 0.0007), ("R3", 2000, 1500, 0.0003)],
+)
 def test_paper_resolutions(name, nx, ny, dmin):
     res = RESOLUTIONS[name]
     g = res.build()
@@ -93,15 +94,18 @@ def test_poisson_solvers_solve_the_assembled_system(ax_name, ay_name, method):
     assert np.abs(a @ x.ravel() - r.ravel()).max() < 1e-11 * np.abs(r).max() * np.abs(a).max()
 
 
-@pytest.mark.parametrize("ends", [("dirichlet_ghost", "dirichlet_ghost"),
-                                  ("neumann", "dirichlet_ghost")])
+@pytest.mark.parametrize(
+    "ends", [("dirichlet_ghost", "dirichlet_ghost"), ("neumann", "dirichlet_ghost")]
+)
 @pytest.mark.parametrize("stretched", [False, True])
 def test_helmholtz_solvers(ends, stretched):
     rng = np.random.default_rng(1)
     ax = mapped_axis(16, 0, 1, 0.4) if stretched else uniform_axis(16, 0, 1)
     ay = mapped_axis(11, 0, 2, 0.3) if stretched else uniform_axis(11, 0, 2)
-    for opx, opy in ((face_operator(ax), centre_operator(ay, *ends)),
-                     (centre_operator(ax, *ends), face_operator(ay))):
+    for opx, opy in (
+        (face_operator(ax), centre_operator(ay, *ends)),
+        (centre_operator(ax, *ends), face_operator(ay)),
+    ):
         solver = make_solver(opx, opy, -250.0)
         a = assemble(opx, opy, -250.0).toarray()
         r = rng.standard_normal(solver.shape)

@@ -16,8 +16,7 @@ from scipy.io import netcdf_file
 from nhswim.cfd import CFDBlowUp, CheckpointError
 from nhswim.cfd.run import read_series, resume, run_case, run_status
 
-OPTS = {"n": 16, "t_end": 1.0, "checkpoint_every": 7, "series_every": 3,
-        "snapshot_interval": 0.25}
+OPTS = {"n": 16, "t_end": 1.0, "checkpoint_every": 7, "series_every": 3, "snapshot_interval": 0.25}
 
 
 def _final(folder):
@@ -58,8 +57,10 @@ def test_killed_process_resumes_bit_identically(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
     opts = {"n": 48, "t_end": 0.8, "checkpoint_every": 5, "series_every": 1}
     run_case("taylor-green-box", a, progress=False, **opts)
-    code = ("import sys; from nhswim.cfd.run import run_case; "
-            f"run_case('taylor-green-box', sys.argv[1], progress=False, **{opts!r})")
+    code = (
+        "import sys; from nhswim.cfd.run import run_case; "
+        f"run_case('taylor-green-box', sys.argv[1], progress=False, **{opts!r})"
+    )
     proc = subprocess.Popen([sys.executable, "-c", code, str(b)])
     deadline = time.time() + 60
     while time.time() < deadline and not (b / "checkpoints" / "latest.json").exists():
@@ -117,8 +118,9 @@ def test_blow_up_names_step_time_location_and_keeps_checkpoint(tmp_path):
     f = tmp_path / "r"
     # dt = 0.05 on 16^2 cells: the Courant number near the lid passes 0.8 at step 6
     with pytest.raises(CFDBlowUp) as info:
-        run_case("cavity", f, progress=False, n=16, dt=0.05, cfl_max=0.8, t_end=5.0,
-                 checkpoint_every=4)
+        run_case(
+            "cavity", f, progress=False, n=16, dt=0.05, cfl_max=0.8, t_end=5.0, checkpoint_every=4
+        )
     exc = info.value
     assert exc.step == 6 and exc.time == pytest.approx(0.3)
     assert exc.location[1] > 0.9  # next to the lid
@@ -192,8 +194,9 @@ def test_cli_verify_json_orders(capsys):
 
 
 def test_cli_bench_json(capsys):
-    code, out = _main(["cfd", "bench", "--nx", "96", "--ny", "48", "--steps", "2", "--json"],
-                      capsys)
+    code, out = _main(
+        ["cfd", "bench", "--nx", "96", "--ny", "48", "--steps", "2", "--json"], capsys
+    )
     assert code == 0
     res = json.loads(out.out)
     assert res["cells"] == 96 * 48 and res["ns_per_cell_step"] > 0
@@ -204,8 +207,10 @@ def test_cli_bench_json(capsys):
 
 def test_cli_run_status_resume(tmp_path, capsys):
     f = str(tmp_path / "r")
-    code, _ = _main(["cfd", "run", "taylor-green-box", f, "--n", "16", "--t-end", "0.5",
-                     "--max-steps", "3"], capsys)
+    code, _ = _main(
+        ["cfd", "run", "taylor-green-box", f, "--n", "16", "--t-end", "0.5", "--max-steps", "3"],
+        capsys,
+    )
     assert code == 0
     code, out = _main(["cfd", "status", f, "--json"], capsys)
     st = json.loads(out.out)
@@ -248,14 +253,20 @@ def test_cli_bench_bounds_are_the_grid_bounds(capsys):
     from nhswim.cfd import _cli, bench
 
     assert (_cli.MIN_BENCH_NX, _cli.MIN_BENCH_NY_STRETCHED, _cli.MAX_BENCH_NX) == (
-        bench.MIN_BENCH_NX, bench.MIN_BENCH_NY_STRETCHED, bench.MAX_BENCH_N)
+        bench.MIN_BENCH_NX,
+        bench.MIN_BENCH_NY_STRETCHED,
+        bench.MAX_BENCH_N,
+    )
     # the edges build; one cell beyond is refused with the field named
-    for nx, ny, stretched in ((51, 16, False), (2000, 16, False), (64, 36, True),
-                              (64, 2000, True)):
+    for nx, ny, stretched in ((51, 16, False), (2000, 16, False), (64, 36, True), (64, 2000, True)):
         g = bench.bench_grid(nx, ny, stretched)
         assert g.shape == (nx, ny)
-    for nx, ny, stretched, field in ((50, 16, False, "nx"), (2001, 16, False, "nx"),
-                                     (64, 35, True, "ny"), (64, 2001, True, "ny")):
+    for nx, ny, stretched, field in (
+        (50, 16, False, "nx"),
+        (2001, 16, False, "nx"),
+        (64, 35, True, "ny"),
+        (64, 2001, True, "ny"),
+    ):
         with pytest.raises(ValueError, match=f"^{field} = "):
             bench.bench_grid(nx, ny, stretched)
     # through the CLI: one line, exit 2, the allowed range named

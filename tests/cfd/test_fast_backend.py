@@ -57,9 +57,11 @@ def _ops(kind: str):
         ay = stretched_axis(50, -8.0, 8.0, -0.5, 0.5, 0.1)
     else:
         ay = stretched_axis(47, -4.0, 4.0, -0.3, 0.7, 0.1)
-    return [(centre_operator(ax, "neumann", "neumann"), centre_operator(ay, "neumann", "neumann")),
-            (face_operator(ax), centre_operator(ay, "neumann", "dirichlet_ghost")),
-            (centre_operator(ax, "dirichlet_ghost", "neumann"), face_operator(ay))]
+    return [
+        (centre_operator(ax, "neumann", "neumann"), centre_operator(ay, "neumann", "neumann")),
+        (face_operator(ax), centre_operator(ay, "neumann", "dirichlet_ghost")),
+        (centre_operator(ax, "dirichlet_ghost", "neumann"), face_operator(ay)),
+    ]
 
 
 @needs_numba
@@ -76,7 +78,8 @@ def test_fast_elliptic_solvers_solve_the_assembled_system(kind, shift):
         x_true = rng.standard_normal(sol.shape)
         if opx.singular and opy.singular and shift == 0.0:
             x_true -= (np.outer(opx.weights, opy.weights) * x_true).sum() / (
-                opx.weights.sum() * opy.weights.sum())
+                opx.weights.sum() * opy.weights.sum()
+            )
         r = (a @ x_true.ravel()).reshape(sol.shape)
         x = sol.solve(r)
         # a well-conditioned Helmholtz problem: x to round-off; Poisson: residual
@@ -193,8 +196,10 @@ def test_resume_is_bit_identical_on_the_numba_backend(tmp_path, restore_backend)
     resume(tmp_path / "b", progress=False, max_steps=15)
     sa, sb = read_series(tmp_path / "a"), read_series(tmp_path / "b")
     assert len(sa) == 30 and sa.equals(sb)
-    (a, _, body_a), (b, _, body_b) = _load_checkpoint(tmp_path / "a"), _load_checkpoint(
-        tmp_path / "b")
+    (a, _, body_a), (b, _, body_b) = (
+        _load_checkpoint(tmp_path / "a"),
+        _load_checkpoint(tmp_path / "b"),
+    )
     for k in ("u", "v", "p", "hu_prev", "hv_prev"):
         assert np.array_equal(getattr(a, k), getattr(b, k))
     assert body_a == body_b

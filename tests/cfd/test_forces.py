@@ -45,17 +45,21 @@ def _in_body_defect(p1, p0, u0, v0, u1, v1, dt):
 # ---- (a) chordwise distribution on synthetic loads ------------------------------------------
 def _synthetic_ib(origin, angle, s, fn, ft):
     """An ImmersedBoundary whose per-face loads are ``fn n + ft t`` at chord positions ``s``."""
-    ib = ImmersedBoundary(Grid(uniform_axis(8, -4, 4), uniform_axis(8, -4, 4)),
-                          [Body(Plate(1.0, 0.1), name="fin")])
+    ib = ImmersedBoundary(
+        Grid(uniform_axis(8, -4, 4), uniform_axis(8, -4, 4)), [Body(Plate(1.0, 0.1), name="fin")]
+    )
     c, sn = math.cos(angle), math.sin(angle)
     x = origin[0] + s * c - 0.01 * sn
     y = origin[1] + s * sn + 0.01 * c
     load_x, load_y = -sn * fn + c * ft, c * fn + sn * ft
     one, zero = np.ones_like(s), np.zeros_like(s)
     idx = np.arange(s.size)
-    ib.patches = {"fin": {
-        "u": Patch(idx, idx, x, y, one, one, zero, zero, force=-load_x),
-        "v": Patch(idx, idx, x, y, one, one, zero, zero, force=-load_y)}}
+    ib.patches = {
+        "fin": {
+            "u": Patch(idx, idx, x, y, one, one, zero, zero, force=-load_x),
+            "v": Patch(idx, idx, x, y, one, one, zero, zero, force=-load_y),
+        }
+    }
     ib.t = 1.5
     return ib
 
@@ -71,8 +75,7 @@ def test_chord_distribution_uniform_and_linear(angle):
     s_all = np.concatenate([s, [-0.1, length + 0.05, length + 0.2]])
     fn = np.concatenate([np.full(n, 2.0 * h), [1.0, 1.0, 1.0]])
     ft = np.concatenate([np.full(n, 0.5 * h), [0.0, 0.0, 0.0]])
-    r = chord_distribution(_synthetic_ib(origin, angle, s_all, fn, ft), "fin", origin, angle,
-                           edges)
+    r = chord_distribution(_synthetic_ib(origin, angle, s_all, fn, ft), "fin", origin, angle, edges)
     assert np.allclose(r.f_n, 2.0, rtol=1e-12) and np.allclose(r.f_t, 0.5, rtol=1e-12)
     assert r.F_n == pytest.approx(2.0 * length, rel=1e-12)
     assert r.F_t == pytest.approx(0.5 * length, rel=1e-12)
@@ -81,8 +84,9 @@ def test_chord_distribution_uniform_and_linear(angle):
     assert r.outside_load[0] == pytest.approx(3.0, rel=1e-12)
     assert np.allclose(r.s, 0.5 * (edges[1:] + edges[:-1]))
     # linear f_n = 3 s: F_n = 3 L^2/2 exactly (midpoint rule), moment 3 (L^3/3 - L h^2/12)
-    r = chord_distribution(_synthetic_ib(origin, angle, s, 3.0 * s * h, 0 * s), "fin", origin,
-                           angle, edges)
+    r = chord_distribution(
+        _synthetic_ib(origin, angle, s, 3.0 * s * h, 0 * s), "fin", origin, angle, edges
+    )
     assert r.F_n == pytest.approx(1.5 * length**2, rel=1e-12)
     assert r.moment == pytest.approx(3.0 * (length**3 / 3 - length * h**2 / 12), rel=1e-12)
     assert r.L_cp == pytest.approx(2 * length / 3 - h**2 / (6 * length), rel=1e-12)
@@ -91,10 +95,12 @@ def test_chord_distribution_uniform_and_linear(angle):
     # the per-step form: the same centre of pressure without the bins
     ib = _synthetic_ib(origin, angle, s, 3.0 * s * h, 0 * s)
     assert centre_of_pressure(ib, "fin", origin, angle, (0.0, length)) == pytest.approx(
-        2 * length / 3 - h**2 / (6 * length), rel=1e-12)
+        2 * length / 3 - h**2 / (6 * length), rel=1e-12
+    )
     ib = _synthetic_ib(origin, angle, s_all, fn, ft)  # faces beyond the range are left out
     assert centre_of_pressure(ib, "fin", origin, angle, (0.0, length)) == pytest.approx(
-        length / 2, rel=1e-12)
+        length / 2, rel=1e-12
+    )
     with pytest.raises(ValueError, match="name"):
         centre_of_pressure(ib, "tail", origin, angle, (0.0, length))
 

@@ -54,10 +54,8 @@ def _grid(per_d: int, half: float = 6.0, fine: float = 1.0) -> Grid:
 
 
 def _setup(per_d, shape, motion, dt, coupling, interior="fields", half=6.0):
-    sv = Solver(_grid(per_d, half), BoundaryConditions("slip", "slip", "slip", "slip"), 1e-4,
-                dt=dt)
-    flow = ImmersedFlow(sv, [Body(shape, motion, name="b")], coupling=coupling,
-                        interior=interior)
+    sv = Solver(_grid(per_d, half), BoundaryConditions("slip", "slip", "slip", "slip"), 1e-4, dt=dt)
+    flow = ImmersedFlow(sv, [Body(shape, motion, name="b")], coupling=coupling, interior=interior)
     s = sv.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
     return flow, s
 
@@ -143,9 +141,13 @@ def test_free_plate_rotation_added_inertia():
 
 
 def _restart_case(coupling):
-    mot = FreeMotion(mass=0.6 * MA, inertia=0.05, free=("x", "y", "theta"),
-                     external_force=lambda t, k: (1.0, 0.3 * math.sin(5 * t)),
-                     external_moment=0.02)
+    mot = FreeMotion(
+        mass=0.6 * MA,
+        inertia=0.05,
+        free=("x", "y", "theta"),
+        external_force=lambda t, k: (1.0, 0.3 * math.sin(5 * t)),
+        external_moment=0.02,
+    )
     flow, s = _setup(12, Plate(0.5, 0.2, start=-0.25), mot, 0.02, coupling, half=2.0)
     return flow, s, mot
 
@@ -231,8 +233,10 @@ def test_bad_inputs_name_the_field():
         (lambda: FreeMotion(mass=1.0, position=(math.nan, 0.0)), "position"),
         (lambda: FreeMotion(mass=1.0, velocity=(1.0,)), "velocity"),
         (lambda: FreeMotion(mass=1.0, external_force=(1.0, 2.0, 3.0)), "external_force"),
-        (lambda: FreeMotion(inertia=1.0, free=("theta",), external_moment="big"),
-         "external_moment"),
+        (
+            lambda: FreeMotion(inertia=1.0, free=("theta",), external_moment="big"),
+            "external_moment",
+        ),
         (lambda: SubIterations(tol=0.0), "tol"),
         (lambda: SubIterations(max_iter=1), "max_iter"),
         (lambda: SubIterations(relaxation=1.5), "relaxation"),

@@ -19,8 +19,9 @@ def test_analytic_distances():
     assert np.allclose(Circle(1.0).sdf(x, y), [-1.0, 0.0, 4.0, -0.5], atol=1e-15)
     assert np.allclose(Annulus(1.0, 2.0).sdf(x, y), [1.0, 0.0, 3.0, 0.5], atol=1e-15)
     p = Plate(2.0, 0.2)  # segment (0,0)-(2,0), radius 0.1
-    assert np.allclose(p.sdf(np.array([-1.0, 1.0, 3.0]), np.array([0.0, 0.5, 0.0])),
-                       [0.9, 0.4, 0.9], atol=1e-15)
+    assert np.allclose(
+        p.sdf(np.array([-1.0, 1.0, 3.0]), np.array([0.0, 0.5, 0.0])), [0.9, 0.4, 0.9], atol=1e-15
+    )
     u = Union(((Circle(0.5), (2.0, 0.0), 0.0), Circle(0.5)))
     assert np.allclose(u.sdf(np.array([1.0, 2.0]), np.array([0.0, 0.0])), [0.5, -0.5])
 

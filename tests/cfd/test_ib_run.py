@@ -62,8 +62,16 @@ def _stop_and_resume(tmp_path, case, **opts):
 
 def test_moving_body_restart_is_bit_identical(tmp_path):
     kc = 5.0
-    a = _stop_and_resume(tmp_path, "oscillating-cylinder", resolution=8, kc=kc, t_end=1.0,
-                         checkpoint_every=7, series_every=2, snapshot_interval=0.5)
+    a = _stop_and_resume(
+        tmp_path,
+        "oscillating-cylinder",
+        resolution=8,
+        kc=kc,
+        t_end=1.0,
+        checkpoint_every=7,
+        series_every=2,
+        snapshot_interval=0.5,
+    )
     s = read_series(a)
     # the recorded placement is the prescribed x(t) = -(KC/2 pi) sin(2 pi t/KC), exactly
     amp = kc / (2 * math.pi)
@@ -91,9 +99,18 @@ def test_free_body_restart_is_bit_identical(tmp_path, coupling):
     # a cylinder of density ratio 2 pulled along x by a constant force in fluid at rest
     mass, force, dt = 2 * math.pi / 4, 0.5, 0.025
     motion = {"kind": "free", "mass": mass, "free": ["x"], "external_force": [force, 0.0]}
-    a = _stop_and_resume(tmp_path, "cylinder", resolution=8, inflow=0.0, motion=motion,
-                         coupling=coupling, dt=dt, t_end=0.5, checkpoint_every=7,
-                         series_every=1)
+    a = _stop_and_resume(
+        tmp_path,
+        "cylinder",
+        resolution=8,
+        inflow=0.0,
+        motion=motion,
+        coupling=coupling,
+        dt=dt,
+        t_end=0.5,
+        checkpoint_every=7,
+        series_every=1,
+    )
     st = _body_state(a)
     assert set(st["free"]) == {"cylinder"} and set(st["loads"]) == {"cylinder"}
     s = read_series(a)
@@ -110,12 +127,23 @@ def test_cylinder_case_series_and_status(tmp_path):
     f = tmp_path / "c"
     run_case("cylinder", f, progress=False, re=100, resolution=8, t_end=4.5, series_every=2)
     s = read_series(f)
-    for col in ("cylinder_fx", "cylinder_fy", "cylinder_moment", "cylinder_cd", "cylinder_cl",
-                "cylinder_cm", "cylinder_theta", "cylinder_omega"):
+    for col in (
+        "cylinder_fx",
+        "cylinder_fy",
+        "cylinder_moment",
+        "cylinder_cd",
+        "cylinder_cl",
+        "cylinder_cm",
+        "cylinder_theta",
+        "cylinder_omega",
+    ):
         assert col in s.columns, col
     # the start-up spin: Omega(t) = 2 kick sin^2(pi (t - 2) / 2) on [2, 4], exactly
-    om = 2 * 0.25 * np.where((s["t"] > 2) & (s["t"] < 4), np.sin(math.pi * (s["t"] - 2) / 2)**2,
-                             0.0)
+    om = (
+        2
+        * 0.25
+        * np.where((s["t"] > 2) & (s["t"] < 4), np.sin(math.pi * (s["t"] - 2) / 2) ** 2, 0.0)
+    )
     assert np.abs(s["cylinder_omega"] - om).max() < 1e-12
     assert s["cylinder_omega"].max() > 0.4  # the pulse was met
     assert s["cylinder_theta"].iloc[-1] == pytest.approx(0.25 * 2.0, rel=1e-12)
@@ -145,14 +173,18 @@ def test_body_configuration_validation():
     with pytest.raises(ValueError, match=r"motion.mass = None is not a number"):
         case_config("cylinder", motion={"kind": "free", "free": ["x"]})
     with pytest.raises(ValueError, match=r"bodies\[0\]: keys \['colour'\] are not valid"):
-        case_config("channel", bodies=[{"name": "b", "shape": {"shape": "circle", "radius": 0.1},
-                                        "colour": "red"}])
+        case_config(
+            "channel",
+            bodies=[{"name": "b", "shape": {"shape": "circle", "radius": 0.1}, "colour": "red"}],
+        )
     with pytest.raises(ValueError, match="option 'kc' is not valid for case 'cylinder'"):
         case_config("cylinder", kc=5)
     # a channel may carry bodies of its own, and then steps through the immersed boundary
-    foil = {"name": "fin", "shape": {"shape": "naca", "chord": 0.3, "thickness": 0.12,
-                                     "margin": 0.1, "raster": 100},
-            "motion": {"kind": "rotating", "position": [1.0, 0.0], "omega": 0.5}}
+    foil = {
+        "name": "fin",
+        "shape": {"shape": "naca", "chord": 0.3, "thickness": 0.12, "margin": 0.1, "raster": 100},
+        "motion": {"kind": "rotating", "position": [1.0, 0.0], "omega": 0.5},
+    }
     stepper, s = build_case(case_config("channel", n=32, length=3.0, bodies=[foil]))
     assert isinstance(stepper, ImmersedCase)
     stepper.step(s)
@@ -165,8 +197,14 @@ def test_prescribed_motions_rates_match_their_positions():
     """Exact rates of every prescribed kind against differences of the positions."""
     kinds = [
         {"kind": "towed", "position": [1.0, 2.0], "velocity": [-1.0, 0.5]},
-        {"kind": "harmonic", "position": [0.5, -0.2], "theta": 0.1,
-         "amplitude": [0.3, 0.2, 0.4], "frequency": [0.7, 1.3, 0.5], "phase": [0.1, 2.0, -1]},
+        {
+            "kind": "harmonic",
+            "position": [0.5, -0.2],
+            "theta": 0.1,
+            "amplitude": [0.3, 0.2, 0.4],
+            "frequency": [0.7, 1.3, 0.5],
+            "phase": [0.1, 2.0, -1],
+        },
         {"kind": "rotating", "theta": 0.3, "omega": -2.0},
         {"kind": "spin_pulse", "omega": 0.6, "start": 0.5, "duration": 1.5},
     ]
@@ -177,15 +215,18 @@ def test_prescribed_motions_rates_match_their_positions():
             k, kp, km = m.kinematics(t), m.kinematics(t + h), m.kinematics(t - h)
             assert np.allclose(k.qdot, (kp.q - km.q) / (2 * h), atol=1e-6), d["kind"]
             assert np.allclose(k.qddot, (kp.qdot - km.qdot) / (2 * h), atol=1e-6), d["kind"]
-    assert body_config({"name": "c", "shape": {"shape": "circle", "radius": 0.5}})["motion"][
-        "kind"] == "fixed"
+    assert (
+        body_config({"name": "c", "shape": {"shape": "circle", "radius": 0.5}})["motion"]["kind"]
+        == "fixed"
+    )
 
 
 @pytest.mark.skipif(HAVE_ARROW, reason="checks the message shown without pyarrow")
 def test_parquet_without_pyarrow_is_refused_with_a_clear_message(tmp_path):
     with pytest.raises(ValueError, match="series_parquet = True needs pyarrow"):
-        run_case("cylinder", tmp_path / "p", progress=False, resolution=8, t_end=0.1,
-                 series_parquet=True)
+        run_case(
+            "cylinder", tmp_path / "p", progress=False, resolution=8, t_end=0.1, series_parquet=True
+        )
     assert not (tmp_path / "p").exists()
 
 
@@ -200,34 +241,66 @@ def test_parquet_series_equals_csv(tmp_path):  # pragma: no cover - needs pyarro
 
 def test_cli_run_body_cases(tmp_path, capsys):
     f = str(tmp_path / "c")
-    code, out = _main(["cfd", "run", "cylinder", f, "--re", "100", "--resolution", "8",
-                       "--t-end", "0.3", "--json"], capsys)
+    code, out = _main(
+        [
+            "cfd",
+            "run",
+            "cylinder",
+            f,
+            "--re",
+            "100",
+            "--resolution",
+            "8",
+            "--t-end",
+            "0.3",
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0, out.err
     assert json.loads(out.out)["state"] == "finished"
     s = read_series(f)
     assert "cylinder_cd" in s.columns
     f = str(tmp_path / "o")
-    code, out = _main(["cfd", "run", "oscillating-cylinder", f, "--kc", "4", "--resolution", "8",
-                       "--t-end", "0.2", "--json"], capsys)
+    code, out = _main(
+        [
+            "cfd",
+            "run",
+            "oscillating-cylinder",
+            f,
+            "--kc",
+            "4",
+            "--resolution",
+            "8",
+            "--t-end",
+            "0.2",
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0, out.err
     assert json.loads((tmp_path / "o" / "config.json").read_text())["kc"] == 4.0
     cfg = tmp_path / "opts.json"
     cfg.write_text(json.dumps({"amplitude": 0.2, "resolution": 8, "t_end": 0.2}))
-    code, out = _main(["cfd", "run", "pitching-plate", str(tmp_path / "p"), "--options",
-                       str(cfg)], capsys)
+    code, out = _main(
+        ["cfd", "run", "pitching-plate", str(tmp_path / "p"), "--options", str(cfg)], capsys
+    )
     assert code == 0, out.err
     assert read_series(tmp_path / "p")["plate_theta"].abs().max() <= 0.2
 
 
-@pytest.mark.parametrize("argv, words", [
-    (["--re", "-3"], ["--re", "(0, 10000]"]),
-    (["--re", "abc"], ["--re"]),
-    (["--re", "100", "--resolution", "huge"], ["--resolution", "coarse", "[8, 200]"]),
-    (["--re", "100", "--resolution", "3"], ["--resolution", "[8, 200]"]),
-    (["--re", "100", "--cycles", "1"], ["--cycles", "[2, 1000]"]),
-    (["--re", "100", "--t-max", "-1"], ["--t-max", "(0, 1000000]"]),
-    (["--n", "32"], ["--n", "does not apply"]),
-])
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["--re", "-3"], ["--re", "(0, 10000]"]),
+        (["--re", "abc"], ["--re"]),
+        (["--re", "100", "--resolution", "huge"], ["--resolution", "coarse", "[8, 200]"]),
+        (["--re", "100", "--resolution", "3"], ["--resolution", "[8, 200]"]),
+        (["--re", "100", "--cycles", "1"], ["--cycles", "[2, 1000]"]),
+        (["--re", "100", "--t-max", "-1"], ["--t-max", "(0, 1000000]"]),
+        (["--n", "32"], ["--n", "does not apply"]),
+    ],
+)
 def test_cli_verify_cylinder_bad_options_exit_2(argv, words, capsys):
     code, out = _main(["cfd", "verify", "cylinder", *argv, "--json"], capsys)
     assert code == 2 and out.err.count("\n") == 1 and "Traceback" not in out.err
@@ -236,18 +309,36 @@ def test_cli_verify_cylinder_bad_options_exit_2(argv, words, capsys):
 
 
 def test_cli_bad_body_options_exit_2(tmp_path, capsys):
-    code, out = _main(["cfd", "run", "oscillating-cylinder", str(tmp_path / "o"), "--kc", "0"],
-                      capsys)
+    code, out = _main(
+        ["cfd", "run", "oscillating-cylinder", str(tmp_path / "o"), "--kc", "0"], capsys
+    )
     assert code == 2 and out.err.count("\n") == 1 and "kc" in out.err
     code, out = _main(["cfd", "verify", "taylor-green", "--resolution", "coarse"], capsys)
     assert code == 2 and out.err.count("\n") == 1 and "--resolution" in out.err
 
 
-@pytest.mark.skipif(importlib.util.find_spec("nhswim.cfd.verify_ib") is None,
-                    reason="nhswim.cfd.verify_ib is not there yet")
+@pytest.mark.skipif(
+    importlib.util.find_spec("nhswim.cfd.verify_ib") is None,
+    reason="nhswim.cfd.verify_ib is not there yet",
+)
 def test_cli_verify_cylinder_runs(capsys):
-    code, out = _main(["cfd", "verify", "cylinder", "--re", "100", "--resolution", "8",
-                       "--cycles", "2", "--t-max", "2", "--json"], capsys)
+    code, out = _main(
+        [
+            "cfd",
+            "verify",
+            "cylinder",
+            "--re",
+            "100",
+            "--resolution",
+            "8",
+            "--cycles",
+            "2",
+            "--t-max",
+            "2",
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0, out.err
     res = json.loads(out.out)
     for k in ("strouhal", "cd_mean", "cl_amplitude", "grid", "cells_per_diameter"):
@@ -262,8 +353,7 @@ def test_every_cfd_option_has_help():
     from nhswim.cli import build_parser
 
     parser = build_parser()
-    cfd = next(a for a in parser._subparsers._group_actions[0].choices.items()
-               if a[0] == "cfd")[1]
+    cfd = next(a for a in parser._subparsers._group_actions[0].choices.items() if a[0] == "cfd")[1]
     subs = cfd._subparsers._group_actions[0].choices
     assert {"verify", "run", "resume", "status", "bench"} <= set(subs)
     for name, sub in subs.items():
@@ -273,8 +363,22 @@ def test_every_cfd_option_has_help():
 
 
 def test_cli_bench_ib_json(capsys):
-    code, out = _main(["cfd", "bench", "--nx", "96", "--ny", "48", "--stretched", "--ib",
-                       "--steps", "1", "--json"], capsys)
+    code, out = _main(
+        [
+            "cfd",
+            "bench",
+            "--nx",
+            "96",
+            "--ny",
+            "48",
+            "--stretched",
+            "--ib",
+            "--steps",
+            "1",
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0, out.err
     res = json.loads(out.out)
     assert res["cells"] == 96 * 48 and res["forced_faces"] > 50

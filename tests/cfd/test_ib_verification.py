@@ -31,8 +31,9 @@ def test_taylor_couette_exact_solution_satisfies_its_boundary_conditions():
     r = np.array([r1 - 1e-6, r1 + 1e-6])
     om = taylor_couette_exact(r, r1, r2, w) / r
     tau = nu * r1 * (om[1] - om[0]) / 2e-6
-    assert taylor_couette_torque(nu, w, r1, r2) == pytest.approx(2 * math.pi * r1**2 * tau,
-                                                                 rel=1e-6)
+    assert taylor_couette_torque(nu, w, r1, r2) == pytest.approx(
+        2 * math.pi * r1**2 * tau, rel=1e-6
+    )
 
 
 def test_taylor_couette_first_order_at_fixed_fourier_number():
@@ -102,6 +103,5 @@ def test_drag_hardly_depends_on_the_sub_cell_position():
     # half a cell diagonally (to a cell centre, the largest change in the full
     # study, where C_D varies smoothly by 0.28 % over k/10 of a cell, against
     # 0.51 % between 16 and 24 cells per diameter and 1.1 % per factor 2 in dt)
-    cds = [run_cylinder(40.0, "coarse", t_max=10.0, shift=(k, k))["cd_mean"]
-           for k in (0.0, 0.5)]
+    cds = [run_cylinder(40.0, "coarse", t_max=10.0, shift=(k, k))["cd_mean"] for k in (0.0, 0.5)]
     assert abs(cds[1] - cds[0]) / cds[0] < 4e-3, cds

@@ -73,8 +73,13 @@ def runs(tmp_path):
     r = run_case("taylor-green-box", b, progress=False, max_steps=10, **OPTS)
     assert r["step"] == 10
     names = sorted(p.name for p in (b / "checkpoints").iterdir())
-    assert names == ["chk_00000007.npz", "chk_00000007.npz.sha256", "chk_00000010.npz",
-                     "chk_00000010.npz.sha256", "latest.json"]
+    assert names == [
+        "chk_00000007.npz",
+        "chk_00000007.npz.sha256",
+        "chk_00000010.npz",
+        "chk_00000010.npz.sha256",
+        "latest.json",
+    ]
     return a, b
 
 
@@ -87,15 +92,31 @@ def _flip(path):
 # ---- 1. kill -9: status tells a dead run from a live one ------------------------------
 def test_killed_run_is_reported_interrupted_and_resumes(tmp_path, capsys):
     f = tmp_path / "k"
-    argv = ["cfd", "run", "taylor-green-box", str(f), "--n", "32", "--t-end", "1000",
-            "--checkpoint-every", "5", "--series-every", "5"]
-    proc = subprocess.Popen([sys.executable, "-m", "nhswim.cli", *argv],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    argv = [
+        "cfd",
+        "run",
+        "taylor-green-box",
+        str(f),
+        "--n",
+        "32",
+        "--t-end",
+        "1000",
+        "--checkpoint-every",
+        "5",
+        "--series-every",
+        "5",
+    ]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "nhswim.cli", *argv],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     try:
         deadline = time.time() + 120
         while time.time() < deadline:
             if (f / "checkpoints" / "latest.json").exists() and len(
-                    list((f / "checkpoints").glob("chk_*.npz"))) >= 2:
+                list((f / "checkpoints").glob("chk_*.npz"))
+            ) >= 2:
                 break
             assert proc.poll() is None, "the run ended early"
             time.sleep(0.05)
@@ -144,22 +165,21 @@ def test_liveness_rules(runs):
     # this host: a pid that no process has, or one reused by another process
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
-    gone = {**st, "state": "running", "heartbeat": now,
-            "process": {"pid": dead.pid, "host": host}}
+    gone = {**st, "state": "running", "heartbeat": now, "process": {"pid": dead.pid, "host": host}}
     assert rf.liveness(gone, now)["alive"] is False
     if rf._proc_start(os.getpid()) is not None:  # Linux: a reused pid
         reused = {"pid": os.getpid(), "host": host, "proc_start": "1"}
         assert rf.liveness({**gone, "process": reused}, now)["alive"] is False
     # a live process on this host is never declared dead, even with an old heartbeat
     me = {"pid": os.getpid(), "host": host, "proc_start": rf._proc_start(os.getpid())}
-    stalled = rf.liveness({**gone, "process": me, "heartbeat": now - 10 ** 6}, now)
+    stalled = rf.liveness({**gone, "process": me, "heartbeat": now - 10**6}, now)
     assert stalled["alive"] is True and "stalled" in stalled["reason"]
     # run_status and resume with a run on another host
     (b / "status.json").write_text(json.dumps({**other, "heartbeat": time.time()}))
     assert run_status(b)["state"] == "running"
     with pytest.raises(ValueError, match="is being run"):
         resume(b, progress=False)
-    (b / "status.json").write_text(json.dumps({**other, "heartbeat": now - 10 ** 4}))
+    (b / "status.json").write_text(json.dumps({**other, "heartbeat": now - 10**4}))
     assert run_status(b)["state"] == "interrupted"
     assert resume(b, progress=False, max_steps=1)["step"] == 11
 
@@ -174,8 +194,12 @@ def test_killed_after_a_checkpoint_before_its_status(runs):
     (b / "status.json").write_text(json.dumps(st))
     out = run_status(b)
     assert out["state"] == "interrupted" and out["step"] == 10
-    assert out["resume_from"] == {"file": "chk_00000010.npz", "step": 10, "passed_over": [],
-                                  "steps_to_redo": 0}
+    assert out["resume_from"] == {
+        "file": "chk_00000010.npz",
+        "step": 10,
+        "passed_over": [],
+        "steps_to_redo": 0,
+    }
 
 
 # ---- 2. a corrupt or missing latest checkpoint: fall back to the newest that verifies --
@@ -212,8 +236,13 @@ def test_nothing_verifies_is_refused_with_exit_2(runs, capsys):
         _flip(p)
     with pytest.raises(CheckpointError, match="no checkpoint .* verifies"):
         resume(b, progress=False)
-    _refused(["cfd", "resume", str(b)], capsys, "chk_00000010.npz", "chk_00000007.npz",
-             "SHA-256 mismatch")
+    _refused(
+        ["cfd", "resume", str(b)],
+        capsys,
+        "chk_00000010.npz",
+        "chk_00000007.npz",
+        "SHA-256 mismatch",
+    )
 
 
 def test_a_checkpoint_without_recorded_checksum_is_not_used(runs, capsys):
@@ -298,9 +327,21 @@ def test_unreadable_config_is_refused(runs, capsys):
 
 
 # ---- 5. latest.json names only checkpoints inside the folder ---------------------------------
-@pytest.mark.parametrize("name", ["../../outside.npz", "../chk_00000010.npz",
-                                  "chk_00000010.npz/../../../outside.npz", "/etc/hostname",
-                                  "sub/chk_00000010.npz", "chk_10.npz", "..", "", 10, None])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "../../outside.npz",
+        "../chk_00000010.npz",
+        "chk_00000010.npz/../../../outside.npz",
+        "/etc/hostname",
+        "sub/chk_00000010.npz",
+        "chk_10.npz",
+        "..",
+        "",
+        10,
+        None,
+    ],
+)
 def test_pointer_outside_the_checkpoint_folder_is_refused(runs, tmp_path, capsys, name):
     _, b = runs
     # a valid checkpoint outside the folder, with its right checksum: never read

@@ -17,10 +17,14 @@ def test_config_validation_names_the_field():
     assert cfg["case"] == "case4_t10_a02_re3" and cfg["t_end"] == 3.0
     assert cfg["nu"] == pytest.approx(2.566e-5, rel=1e-3)
     assert slotcar_config("case4_t20_a02_re3", t_end=7.0)["t_end"] == 7.0
-    for bad, match in (({"resolution": "R9"}, "resolution"), ({"max_periods": 0}, "max_periods"),
-                       ({"t_end": -1.0}, "t_end"),
-                       ({"force_tol": -1.0}, "force_tol"), ({"speed": 1.0}, "speed"),
-                       ({"initial_speed": math.nan}, "initial_speed")):
+    for bad, match in (
+        ({"resolution": "R9"}, "resolution"),
+        ({"max_periods": 0}, "max_periods"),
+        ({"t_end": -1.0}, "t_end"),
+        ({"force_tol": -1.0}, "force_tol"),
+        ({"speed": 1.0}, "speed"),
+        ({"initial_speed": math.nan}, "initial_speed"),
+    ):
         with pytest.raises(ValueError, match=match):
             slotcar_config("case4", **bad)
     assert is_slotcar_case("case2_t10_a02_re3") and not is_slotcar_case("cylinder")
@@ -59,8 +63,10 @@ def test_run_folder_resume_is_bit_identical(tmp_path):
     resume(tmp_path / "b", progress=False, max_steps=20)
     sa, sb = read_series(tmp_path / "a"), read_series(tmp_path / "b")
     assert len(sa) == 40 and sa.equals(sb)
-    (a, _, body_a), (b, _, body_b) = _load_checkpoint(tmp_path / "a"), _load_checkpoint(
-        tmp_path / "b")
+    (a, _, body_a), (b, _, body_b) = (
+        _load_checkpoint(tmp_path / "a"),
+        _load_checkpoint(tmp_path / "b"),
+    )
     for k in ("u", "v", "p", "hu_prev", "hv_prev"):
         assert np.array_equal(getattr(a, k), getattr(b, k))
     assert body_a == body_b
@@ -83,8 +89,22 @@ def _cli(argv, capsys):
 
 def test_cli_runs_a_table2_case_and_reports_swim_numbers(tmp_path, capsys):
     folder = str(tmp_path / "run")
-    code, _, _, res = _cli(["cfd", "run", "case4_t10_a03_re3", folder, "--resolution", "C0",
-                            "--max-periods", "1", "--initial-speed", "0.5", "--json"], capsys)
+    code, _, _, res = _cli(
+        [
+            "cfd",
+            "run",
+            "case4_t10_a03_re3",
+            folder,
+            "--resolution",
+            "C0",
+            "--max-periods",
+            "1",
+            "--initial-speed",
+            "0.5",
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0 and res["state"] == "finished" and res["swim"]["periods_run"] == 1
     code, _, _, st = _cli(["cfd", "status", folder, "--json"], capsys)
     nums = st["swim_summary"]["numbers"]
@@ -97,8 +117,12 @@ def test_cli_runs_a_table2_case_and_reports_swim_numbers(tmp_path, capsys):
     assert swim["units"]["numbers.theta_amplitude"] == "rad"
     assert swim["parameters"]["amplitude"] == pytest.approx(0.3)
     assert swim["settings"]["resolution"] == "C0" and swim["provenance"]["nhswim"]
-    for bad in (["--resolution", "R9"], ["--re", "100"], ["--max-periods", "0"],
-                ["--initial-speed", "-1"]):
+    for bad in (
+        ["--resolution", "R9"],
+        ["--re", "100"],
+        ["--max-periods", "0"],
+        ["--initial-speed", "-1"],
+    ):
         code, _, err, _ = _cli(["cfd", "run", "case4", str(tmp_path / "x"), *bad], capsys)
         assert code == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1
 
@@ -106,8 +130,13 @@ def test_cli_runs_a_table2_case_and_reports_swim_numbers(tmp_path, capsys):
 def test_subiterated_slot_car_resumes_bit_identically_and_agrees_with_explicit(tmp_path):
     from nhswim.cfd.run import _load_checkpoint, read_series, resume, run_case
 
-    opts = {"resolution": "C0", "max_periods": 1, "checkpoint_every": 1000, "progress": False,
-            "coupling": "subiterations"}
+    opts = {
+        "resolution": "C0",
+        "max_periods": 1,
+        "checkpoint_every": 1000,
+        "progress": False,
+        "coupling": "subiterations",
+    }
     run_case("case4", tmp_path / "a", max_steps=30, **opts)
     run_case("case4", tmp_path / "b", max_steps=15, **opts)
     resume(tmp_path / "b", progress=False, max_steps=15)
@@ -142,8 +171,12 @@ def test_fin_load_agrees_with_a_control_volume_around_the_fin():
         box = cv.end(s)
         ld = case.flow.load  # about the anchor
         scale = max(abs(ld.fx), abs(ld.fy))
-        worst = max(worst, abs(box.fx - ld.fx) / scale, abs(box.fy - ld.fy) / scale,
-                    abs(box.moment - ld.moment) / max(abs(ld.moment), 1e-3 * scale))
+        worst = max(
+            worst,
+            abs(box.fx - ld.fx) / scale,
+            abs(box.fy - ld.fy) / scale,
+            abs(box.moment - ld.moment) / max(abs(ld.moment), 1e-3 * scale),
+        )
     assert worst < 1e-9  # measured 8e-11 relative
 
 

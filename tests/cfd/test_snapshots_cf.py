@@ -60,16 +60,16 @@ def test_several_output_times_in_one_step_write_one_snapshot(tmp_path):
     # an interval shorter than the step: every step writes one snapshot, which records
     # the last output time the step passed (the last step's is the end of the run)
     dt_out = 0.02
-    run_case("taylor-green-box", tmp_path / "r", progress=False, snapshot_interval=dt_out,
-             **OPTS)
+    run_case("taylor-green-box", tmp_path / "r", progress=False, snapshot_interval=dt_out, **OPTS)
     series = read_series(tmp_path / "r")
     snaps = sorted((tmp_path / "r" / "snapshots").glob("snap_*.nc"))
     assert len(snaps) == len(series)
     for p, (_, row) in zip(snaps[:-1], series.iterrows(), strict=False):
         a = _attrs(p)
         assert a["step"] == row["step"]
-        assert a["requested_time"] == pytest.approx(math.floor(row["t"] / dt_out) * dt_out,
-                                                    abs=1e-14)
+        assert a["requested_time"] == pytest.approx(
+            math.floor(row["t"] / dt_out) * dt_out, abs=1e-14
+        )
         assert 0.0 <= a["time_offset"] < dt_out
 
 
@@ -153,8 +153,14 @@ def test_xarray_reads_time_coordinates_bounds_and_units(run):
     # the snapshots of a run combine along their time coordinate
     parts = [xr.open_dataset(p) for p in snaps]
     try:
-        both = xr.concat(parts, dim="time", data_vars="minimal", coords="minimal",
-                         compat="override", join="exact")
+        both = xr.concat(
+            parts,
+            dim="time",
+            data_vars="minimal",
+            coords="minimal",
+            compat="override",
+            join="exact",
+        )
         steps = [int(_attrs(p)["step"]) for p in snaps]
         want = [float(series.loc[series["step"] == s, "t"].iloc[0]) for s in steps]
         assert list(both["time"].values) == want

@@ -28,11 +28,20 @@ def _series(n_periods=12, decay=0.5):
     u = 0.25 + 0.75 * np.exp(-t / decay) + 0.01 * np.sin(4 * np.pi * t)
     fx = 0.3 * np.exp(-t / decay) + 0.02 * np.cos(4 * np.pi * t)
     theta = 0.07 * np.sin(2 * np.pi * t - 0.3)
-    return pd.DataFrame({"t": t, "U": u, "fx": fx, "theta": theta,
-                         "omega": 0.07 * 2 * np.pi * np.cos(2 * np.pi * t - 0.3),
-                         "F_n": 0.015 * np.sin(2 * np.pi * t), "L_NH": 0.16 + 0 * t,
-                         "L_cp": 0.2 + 0.05 * np.sin(4 * np.pi * t)
-                         + np.where(np.abs(np.sin(2 * np.pi * t)) < 0.01, 5.0, 0.0)})
+    return pd.DataFrame(
+        {
+            "t": t,
+            "U": u,
+            "fx": fx,
+            "theta": theta,
+            "omega": 0.07 * 2 * np.pi * np.cos(2 * np.pi * t - 0.3),
+            "F_n": 0.015 * np.sin(2 * np.pi * t),
+            "L_NH": 0.16 + 0 * t,
+            "L_cp": 0.2
+            + 0.05 * np.sin(4 * np.pi * t)
+            + np.where(np.abs(np.sin(2 * np.pi * t)) < 0.01, 5.0, 0.0),
+        }
+    )
 
 
 def test_period_table_means_and_amplitudes():
@@ -71,8 +80,9 @@ def test_steady_detection_finds_the_first_qualifying_periods():
     n_min = first + 4
     late = steady_state(tab, force_tol=0.05, speed_tol=1e-3, n_periods=2, min_periods=n_min)
     assert late["steady"] and late["period"] == n_min - 2 and late["min_periods"] == n_min
-    assert not steady_state(tab, force_tol=0.05, speed_tol=1e-3, n_periods=2,
-                            min_periods=len(tab) + 1)["steady"]
+    assert not steady_state(
+        tab, force_tol=0.05, speed_tol=1e-3, n_periods=2, min_periods=len(tab) + 1
+    )["steady"]
     with pytest.raises(ValueError, match="min_periods"):
         steady_state(tab, min_periods=0)
 
