@@ -11,14 +11,14 @@ Usage::
 
 For grids of about 1e5, 4e5 and 1.6e6 cells, with y uniform (DCT along y)
 and with both directions stretched, it steps the benchmark flow
-(:func:`nhswim.cfd.bench.bench_step`) on each backend in the same process and
+(:func:`nhswim.cfd.backend.bench.bench_step`) on each backend in the same process and
 reports per step: CPU time of the process and wall-clock time (the fastest
 round of ``--rounds`` rounds of ``--steps`` steps on the CPU clock; on a
 shared machine the wall clock also counts waiting for a core), ns per
 cell-step and million cell-updates per second (CPU clock), peak traced memory
 per cell, and the ratio to the bandwidth bound (``MIN_BYTES_PER_CELL_STEP``
 bytes per cell at the copy bandwidth measured in the same run).  With the
-moving fin (:func:`nhswim.cfd.bench.bench_ib`, both directions stretched)
+moving fin (:func:`nhswim.cfd.backend.bench.bench_ib`, both directions stretched)
 at 1e5, 4e5 and 1.6e6 cells it reports the step with and without the foil.
 The load average is printed before and after.  The first numba step of the
 process also reports the compile (or cache-load) time of the kernels.
@@ -32,7 +32,7 @@ import os
 import time
 
 from nhswim.cfd import backend as be
-from nhswim.cfd.bench import MIN_BYTES_PER_CELL_STEP, bench_ib, bench_step, memory_bandwidth
+from nhswim.cfd.backend.bench import MIN_BYTES_PER_CELL_STEP, bench_ib, bench_step, memory_bandwidth
 
 GRIDS = [(400, 250), (640, 625), (1280, 1250)]
 IB_GRIDS = [(400, 250), (640, 625), (1280, 1250)]
@@ -40,7 +40,7 @@ IB_GRIDS = [(400, 250), (640, 625), (1280, 1250)]
 
 def first_call_seconds() -> float:
     """Wall time of the first numba step of this process (compile or load the kernels)."""
-    from nhswim.cfd.bench import _solver, bench_grid
+    from nhswim.cfd.backend.bench import _solver, bench_grid
 
     be.set_backend("numba")
     sv, s = _solver(bench_grid(96, 64, True), "auto")

@@ -40,15 +40,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from nhswim.cfd import BoundaryConditions, Grid, Solver, stretched_axis  # noqa: E402
-from nhswim.cfd.bodies import Body, Circle, Plate  # noqa: E402
-from nhswim.cfd.coupling import (  # noqa: E402
+from nhswim.cfd.errors import CFDBlowUp  # noqa: E402
+from nhswim.cfd.immersed.coupling import (  # noqa: E402
     CouplingError,
     ExplicitCoupling,
     ImmersedFlow,
     SubIterations,
 )
-from nhswim.cfd.errors import CFDBlowUp  # noqa: E402
-from nhswim.cfd.motion import FreeMotion, PrescribedMotion  # noqa: E402
+from nhswim.cfd.immersed.motion import FreeMotion, PrescribedMotion  # noqa: E402
+from nhswim.cfd.immersed.shapes import Body, Circle, Plate  # noqa: E402
 
 R = 0.5
 MA = math.pi * R**2  # potential-flow added mass of the cylinder, per unit density and depth

@@ -27,7 +27,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from nhswim.cfd import verify_moving as vm  # noqa: E402
+from nhswim.cfd.verification import moving as vm  # noqa: E402
 
 PARTS = ("galilean", "dutsch", "accel", "pitching")
 

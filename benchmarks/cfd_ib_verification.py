@@ -34,7 +34,7 @@ can run in separate processes); ``--figures`` redraws the PNG files
     Wall and CPU time per step of the default Re 100 case (960 steps).
 ``cv``
     Forcing load against the control-volume load over a shedding cycle
-    (needs ``nhswim.cfd.forces``).
+    (needs ``nhswim.cfd.immersed.loads``).
 
 Run with ``OMP_NUM_THREADS=1`` (the cases are small; threads only add overhead).
 """
@@ -54,8 +54,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
-from nhswim.cfd.cylinder import CYLINDER_RESOLUTIONS  # noqa: E402
-from nhswim.cfd.verify_ib import (  # noqa: E402
+from nhswim.cfd.verification.cylinder import CYLINDER_RESOLUTIONS  # noqa: E402
+from nhswim.cfd.verification.immersed import (  # noqa: E402
     CYLINDER_REFERENCES,
     run_cylinder,
     shift_study,
@@ -147,7 +147,7 @@ def part_shift() -> None:
 
 
 def part_cv() -> None:
-    from nhswim.cfd.verify_ib import cv_comparison
+    from nhswim.cfd.verification.immersed import cv_comparison
 
     _merge("cv", cv_comparison())
 

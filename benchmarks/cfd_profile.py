@@ -8,12 +8,12 @@ Usage::
     python benchmarks/cfd_profile.py --cases slotcar:coarse bench:640x625:s --json out.json
 
 Cases: ``slotcar:<resolution>`` is ``case4_t10_a02_re3`` (the self-propelled
-slot car with its moving fin, :func:`nhswim.cfd.slotcar_run.build_slotcar`)
+slot car with its moving fin, :func:`nhswim.cfd.slotcar.case.build_slotcar`)
 stepped as the run loop steps it, with the diagnostics of every step (the
 series of a slot-car run has one row per step); ``bench:<nx>x<ny>:<u|s>`` is
-the benchmark flow of :func:`nhswim.cfd.bench.bench_grid` (y uniform or
+the benchmark flow of :func:`nhswim.cfd.backend.bench.bench_grid` (y uniform or
 stretched), without a body, and ``fin:<nx>x<ny>`` the same with the moving
-benchmark foil (:data:`nhswim.cfd.bench.BENCH_FOIL`, both directions
+benchmark foil (:data:`nhswim.cfd.backend.bench.BENCH_FOIL`, both directions
 stretched).
 
 Stages: ``explicit`` (convection, diffusion, AB2, pressure gradient: the
@@ -122,18 +122,18 @@ def _build(case: str):
     """``(stepper, state, solver, ib or None, diagnostics or None, cells)`` of a case name."""
     kind, _, spec = case.partition(":")
     if kind == "slotcar":
-        from nhswim.cfd.slotcar_run import build_slotcar, slotcar_config
+        from nhswim.cfd.slotcar.case import build_slotcar, slotcar_config
 
         stepper, s = build_slotcar(slotcar_config("case4_t10_a02_re3", resolution=spec))
         return stepper, s, stepper.solver, stepper.flow, stepper.diagnostics
-    from nhswim.cfd.bench import BENCH_FOIL, _solver, bench_grid
+    from nhswim.cfd.backend.bench import BENCH_FOIL, _solver, bench_grid
 
     dims, _, y = spec.partition(":")
     nx, ny = (int(v) for v in dims.split("x"))
     grid = bench_grid(nx, ny, stretched=(kind == "fin" or y == "s"))
     solver, s = _solver(grid, "auto")
     if kind == "fin":
-        from nhswim.cfd.body_config import ImmersedCase
+        from nhswim.cfd.immersed.config import ImmersedCase
 
         stepper = ImmersedCase(solver, [BENCH_FOIL])
         return stepper, s, solver, stepper, None
@@ -218,7 +218,7 @@ def profile_run(resolution: str, backend: str, steps: int) -> dict:
     import tempfile
 
     from nhswim.cfd import backend as be
-    from nhswim.cfd.run import run_case
+    from nhswim.cfd.runs.run import run_case
 
     be.set_backend(backend)
     with tempfile.TemporaryDirectory() as tmp:

@@ -32,7 +32,7 @@ OUT = Path(__file__).resolve().parent.parent / "docs" / "cfd" / "_static" / "slo
 
 def measure(resolution: str, steps: int, warm: int) -> dict:
     """Time ``steps`` coupled steps of Case 4 at ``resolution`` (in this process)."""
-    from nhswim.cfd.slotcar_run import build_slotcar, slotcar_config
+    from nhswim.cfd.slotcar.case import build_slotcar, slotcar_config
 
     cfg = slotcar_config("case4_t10_a02_re3", resolution=resolution, initial_speed=0.3)
     t0 = time.perf_counter()

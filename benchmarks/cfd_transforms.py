@@ -7,11 +7,11 @@ Usage::
 For the benchmark grids (1e5, 4e5, 1.6e6 cells, y uniform or stretched) and
 the slot-car grids (coarse, medium, R1) it builds the Poisson problem and the
 two Crank-Nicolson Helmholtz problems at the solver's first time step, and
-for each candidate of :class:`nhswim.cfd.fast_poisson.FastSeparableSolver`
+for each candidate of :class:`nhswim.cfd.backend.fast_poisson.FastSeparableSolver`
 (a fast DCT/DST along a uniform axis, dense eigenvectors along either axis,
 split into even and odd halves where that axis is mirror-symmetric, or
 Jacobi sweeps for a Helmholtz problem) prints the estimated cost per unknown
-(:data:`~nhswim.cfd.fast_poisson.COST_NS`) next to the measured CPU time
+(:data:`~nhswim.cfd.backend.fast_poisson.COST_NS`) next to the measured CPU time
 per unknown and solve, and marks the one the estimate picks.  It also
 re-measures the constants of ``COST_NS`` (``--costs``).  Needs ``nhswim[fast]``.
 """
@@ -26,7 +26,7 @@ import os
 def problems(name: str):
     """``(label, opx, opy, shift)`` of the three elliptic problems of a grid."""
     from nhswim.cfd import backend
-    from nhswim.cfd.bench import _solver, bench_grid
+    from nhswim.cfd.backend.bench import _solver, bench_grid
 
     backend.set_backend("numpy")  # only to build the solver and its first step size
     if name.startswith("bench"):
@@ -35,7 +35,7 @@ def problems(name: str):
         sv, s = _solver(bench_grid(nx, ny, y == "s"), "auto")
         dt = sv.choose_dt(s)
     else:
-        from nhswim.cfd.slotcar_run import build_slotcar, slotcar_config
+        from nhswim.cfd.slotcar.case import build_slotcar, slotcar_config
 
         case, s = build_slotcar(slotcar_config("case4_t10_a02_re3", resolution=name))
         sv, dt = case.solver, case.choose_dt(s)
@@ -71,7 +71,7 @@ def main(argv=None) -> int:
     ap.add_argument("--costs", action="store_true", help="re-measure COST_NS first")
     ap.add_argument("--json", help="also write the results to this JSON file")
     args = ap.parse_args(argv)
-    from nhswim.cfd.fast_poisson import COST_NS, measure_costs, transform_costs
+    from nhswim.cfd.backend.fast_poisson import COST_NS, measure_costs, transform_costs
 
     out = {"cost_ns": COST_NS, "loadavg_before": os.getloadavg()}
     if args.costs:

@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
-from nhswim.cfd.verify import (  # noqa: E402
+from nhswim.cfd.verification.flows import (  # noqa: E402
     cavity_errors,
     ghia_profiles,
     taylor_green_space,

@@ -25,8 +25,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from nhswim.cfd.grid import RESOLUTIONS
-from nhswim.cfd.slotcar_cases import slotcar_case
+from nhswim.cfd.flow.grid import RESOLUTIONS
+from nhswim.cfd.slotcar.cases import slotcar_case
 
 DATA = Path(__file__).resolve().parent.parent / "docs" / "cfd" / "_static" / "slotcar"
 LEVELS = ("coarse", "medium", "fine")

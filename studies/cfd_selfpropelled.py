@@ -23,10 +23,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from nhswim.cfd.run import read_series
-from nhswim.cfd.slotcar import SlotCarGeometry
-from nhswim.cfd.slotcar_cases import slotcar_case
-from nhswim.cfd.swim_plots import plot_fields, plot_fin_aoa, plot_transient
+from nhswim.cfd.runs.run import read_series
+from nhswim.cfd.slotcar.cases import slotcar_case
+from nhswim.cfd.slotcar.geometry import SlotCarGeometry
+from nhswim.cfd.slotcar.plots import plot_fields, plot_fin_aoa, plot_transient
 
 DATA = Path(__file__).resolve().parent.parent / "docs" / "cfd" / "_static" / "slotcar"
 SERIES_COLUMNS = ("t", "U", "fx", "theta", "omega", "phi", "F_n", "moment", "L_NH", "L_cp")
@@ -127,7 +127,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     data = DATA / args.resolution
     if args.run:
-        from nhswim.cfd.run import run_case
+        from nhswim.cfd.runs.run import run_case
 
         run_case(args.case, args.run, resolution=args.resolution, max_periods=args.max_periods)
         extract(args.run, data)

@@ -1,7 +1,7 @@
 """Table 2 regenerated: steady swimming of every slot-car case beside the paper's values.
 
 Reads the run folders ``ROOT/<case>`` written by
-``nhswim.cfd.slotcar_run.run_table`` (or ``nhswim cfd run <case> ROOT/<case>``),
+``nhswim.cfd.runs.table.run_table`` (or ``nhswim cfd run <case> ROOT/<case>``),
 one row per case: steady or not, periods run, ``U_s`` (mean speed of the
 last period) and, for runs still approaching steady swimming, the speed
 extrapolated from the period means, ``Re_L``, ``St`` by the stated
@@ -25,8 +25,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from nhswim.cfd.run import run_status
-from nhswim.cfd.slotcar_cases import SLOTCAR_CASES, slotcar_case
+from nhswim.cfd.runs.run import run_status
+from nhswim.cfd.slotcar.cases import SLOTCAR_CASES, slotcar_case
 
 DATA = Path(__file__).resolve().parent.parent / "docs" / "cfd" / "_static" / "slotcar"
 
@@ -111,7 +111,7 @@ def main(argv=None) -> int:
     csv = DATA / f"table2_{args.resolution}.csv"
     if args.root:
         if args.run:
-            from nhswim.cfd.slotcar_run import run_table
+            from nhswim.cfd.runs.table import run_table
 
             run_table(
                 SLOTCAR_CASES, args.root, resolution=args.resolution, max_periods=args.max_periods

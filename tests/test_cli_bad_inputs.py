@@ -45,10 +45,10 @@ _COMPUTE = {
                       "chain_orbit"),
     "nhswim.model": ("SlotCarModel", "ChainModel"),
     "nhswim.validation": ("read_run", "validate"),
-    "nhswim.cfd.run": ("run_case", "resume", "run_status"),
-    "nhswim.cfd.bench": ("bench_step", "bench_ib"),
-    "nhswim.cfd.verify": ("taylor_green_space", "taylor_green_errors", "cavity_errors"),
-    "nhswim.cfd.verify_ib": ("cylinder_flow",),
+    "nhswim.cfd.runs.run": ("run_case", "resume", "run_status"),
+    "nhswim.cfd.backend.bench": ("bench_step", "bench_ib"),
+    "nhswim.cfd.verification.flows": ("taylor_green_space", "taylor_green_errors", "cavity_errors"),
+    "nhswim.cfd.verification.immersed": ("cylinder_flow",),
 }  # fmt: skip
 
 

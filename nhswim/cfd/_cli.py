@@ -84,7 +84,7 @@ def _blowup_guard(func):
 
 def _resolution(text: str) -> str | int:
     """A cylinder-domain resolution: a name or cells per diameter in [8, 200]."""
-    from nhswim.cfd.cylinder import CYLINDER_RESOLUTIONS
+    from nhswim.cfd.verification.cylinder import CYLINDER_RESOLUTIONS
 
     names = ", ".join(CYLINDER_RESOLUTIONS)
     if text in CYLINDER_RESOLUTIONS:
@@ -115,7 +115,7 @@ def _verify_cylinder(args) -> int:
             f"--re = {re:g} is not in the allowed range ({lo:g}, {hi:g}] for case cylinder"
         )
     try:
-        from nhswim.cfd.verify_ib import cylinder_flow
+        from nhswim.cfd.verification.immersed import cylinder_flow
     except ImportError as exc:
         from nhswim.cfd.errors import CFDError
 
@@ -133,7 +133,7 @@ def _verify_cylinder(args) -> int:
 
 @_blowup_guard
 def _verify(args) -> int:
-    from nhswim.cfd import verify
+    from nhswim.cfd.verification import flows as verify
 
     if args.case == "cylinder":
         return _verify_cylinder(args)
@@ -218,7 +218,7 @@ def _read_options(path: str | None) -> dict:
 
 @_blowup_guard
 def _run(args) -> int:
-    from nhswim.cfd.run import run_case
+    from nhswim.cfd.runs.run import run_case
 
     _check_run(args)
     opts = _read_options(args.options)
@@ -238,7 +238,7 @@ def _run(args) -> int:
 
 @_blowup_guard
 def _resume(args) -> int:
-    from nhswim.cfd.run import resume
+    from nhswim.cfd.runs.run import resume
 
     res = resume(args.folder, t_end=args.t_end, max_steps=args.max_steps)
     _print(res, args.json, args)
@@ -247,7 +247,7 @@ def _resume(args) -> int:
 
 @_blowup_guard
 def _status(args) -> int:
-    from nhswim.cfd.run import run_status
+    from nhswim.cfd.runs.run import run_status
 
     res = run_status(args.folder)
     if not args.json:
@@ -257,7 +257,7 @@ def _status(args) -> int:
 
 
 def _bench(args) -> int:
-    from nhswim.cfd.bench import bench_ib, bench_step
+    from nhswim.cfd.backend.bench import bench_ib, bench_step
 
     _check_bench(args)
     if args.ib:
@@ -283,7 +283,7 @@ MAX_BENCH_CELLS = 20_000_000
 MAX_PERIODS = 2000
 MAX_SNAPSHOTS = 10_000
 #: The benchmark grid's stretched x axis cannot be built beyond 2007 cells.
-# the benchmark grid's bounds, as nhswim.cfd.bench states them (that module is
+# the benchmark grid's bounds, as nhswim.cfd.backend.bench states them (that module is
 # not imported here, to keep the parser light; a test checks they agree)
 MIN_BENCH_NX = 51
 MIN_BENCH_NY_STRETCHED = 36
@@ -297,7 +297,7 @@ _STEPS = Number(int, 1, cap=10**8, cost="about 0.2 s per step on a million cells
 
 def _case_range(key: str) -> Number:
     """The checked type of a body-case option, from the case's own ranges."""
-    from nhswim.cfd.cases import _RANGES
+    from nhswim.cfd.runs.cases import _RANGES
 
     lo, hi, open_lo = _RANGES[key]
     return Number(float, lo, hi, lo_open=open_lo)
@@ -395,8 +395,8 @@ def register(subparsers) -> None:
     add_allow_large(p)
     p.set_defaults(func=_verify)
 
-    from nhswim.cfd.cases import CASES
-    from nhswim.cfd.slotcar_cases import SLOTCAR_CASES
+    from nhswim.cfd.runs.cases import CASES
+    from nhswim.cfd.slotcar.cases import SLOTCAR_CASES
 
     slotcar_names = (*SLOTCAR_CASES, "case1", "case2", "case3", "case4")
     p = sub.add_parser(
@@ -404,7 +404,7 @@ def register(subparsers) -> None:
         help="run a case into a run folder",
         description="Run a named case from its initial condition into a run "
         "folder (series.csv, snapshots, checkpoints).  Options not given keep "
-        "the case's defaults (nhswim.cfd.cases).  The Table 2 slot-car cases "
+        "the case's defaults (nhswim.cfd.runs.cases).  The Table 2 slot-car cases "
         "(case1_t10_a02_re3 ... case4_t40_a02_re3, or case1 ... case4 for the "
         "baselines) run until steady swimming or --max-periods.",
     )

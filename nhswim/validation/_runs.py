@@ -1,6 +1,6 @@
 """CFD run folders as the validation reads them.
 
-A slot-car run folder (:mod:`nhswim.cfd.slotcar_run`) holds ``config.json``
+A slot-car run folder (:mod:`nhswim.cfd.slotcar.case`) holds ``config.json``
 and, once the run has finished, ``phase.csv`` (the last complete period on
 uniform phases) and ``swim.json`` (the swim numbers). A run still under way
 has only its per-step ``series.csv``; its last complete period is then

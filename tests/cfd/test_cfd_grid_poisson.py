@@ -17,8 +17,8 @@ from nhswim.cfd import (
     stretched_axis,
     uniform_axis,
 )
-from nhswim.cfd.operators import GridMetrics, laplacian_u, laplacian_v
-from nhswim.cfd.poisson import assemble
+from nhswim.cfd.flow.operators import GridMetrics, laplacian_u, laplacian_v
+from nhswim.cfd.flow.poisson import assemble
 
 
 def test_stretched_axis_has_fine_region_and_smooth_growth():

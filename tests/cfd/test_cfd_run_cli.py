@@ -14,7 +14,7 @@ import pytest
 from scipy.io import netcdf_file
 
 from nhswim.cfd import CFDBlowUp, CheckpointError
-from nhswim.cfd.run import read_series, resume, run_case, run_status
+from nhswim.cfd.runs.run import read_series, resume, run_case, run_status
 
 OPTS = {"n": 16, "t_end": 1.0, "checkpoint_every": 7, "series_every": 3, "snapshot_interval": 0.25}
 
@@ -58,7 +58,7 @@ def test_killed_process_resumes_bit_identically(tmp_path):
     opts = {"n": 48, "t_end": 0.8, "checkpoint_every": 5, "series_every": 1}
     run_case("taylor-green-box", a, progress=False, **opts)
     code = (
-        "import sys; from nhswim.cfd.run import run_case; "
+        "import sys; from nhswim.cfd.runs.run import run_case; "
         f"run_case('taylor-green-box', sys.argv[1], progress=False, **{opts!r})"
     )
     proc = subprocess.Popen([sys.executable, "-c", code, str(b)])
@@ -132,7 +132,7 @@ def test_blow_up_names_step_time_location_and_keeps_checkpoint(tmp_path):
 
 
 def test_nan_blow_up_names_the_cell():
-    from nhswim.cfd.cases import build_case, case_config
+    from nhswim.cfd.runs.cases import build_case, case_config
 
     solver, s = build_case(case_config("taylor-green-box", n=16))
     s.u[5, 9] = np.nan
@@ -237,7 +237,7 @@ def test_cli_bad_options_exit_2(capsys, tmp_path):
 
 
 def test_run_folder_that_cannot_be_written_is_refused_before_computing(tmp_path):
-    from nhswim.cfd.run import run_case
+    from nhswim.cfd.runs.run import run_case
 
     a_file = tmp_path / "a_file"
     a_file.write_text("not a folder")
@@ -250,7 +250,8 @@ def test_run_folder_that_cannot_be_written_is_refused_before_computing(tmp_path)
 
 def test_cli_bench_bounds_are_the_grid_bounds(capsys):
     """The parser's --nx/--ny ranges are exactly where bench_grid builds a grid."""
-    from nhswim.cfd import _cli, bench
+    from nhswim.cfd import _cli
+    from nhswim.cfd.backend import bench
 
     assert (_cli.MIN_BENCH_NX, _cli.MIN_BENCH_NY_STRETCHED, _cli.MAX_BENCH_NX) == (
         bench.MIN_BENCH_NX,

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nhswim.cfd.cases import build_case, case_config
-from nhswim.cfd.verify import (
+from nhswim.cfd.runs.cases import build_case, case_config
+from nhswim.cfd.verification.flows import (
     cavity_errors,
     ghia_profiles,
     taylor_green_space,

@@ -27,7 +27,7 @@ def restore_backend():
 
 
 def test_backend_setting_names_the_allowed_values(restore_backend, monkeypatch):
-    from nhswim.cfd.bench import _solver, bench_grid
+    from nhswim.cfd.backend.bench import _solver, bench_grid
 
     assert backend.set_backend("numpy") == "numpy" == backend.get_backend()
     with pytest.raises(ValueError, match="backend"):
@@ -47,8 +47,8 @@ def test_backend_setting_names_the_allowed_values(restore_backend, monkeypatch):
 
 
 def _ops(kind: str):
-    from nhswim.cfd.grid import stretched_axis, uniform_axis
-    from nhswim.cfd.operators import centre_operator, face_operator
+    from nhswim.cfd.flow.grid import stretched_axis, uniform_axis
+    from nhswim.cfd.flow.operators import centre_operator, face_operator
 
     ax = stretched_axis(60, -4.0, 12.0, 0.0, 1.0, 0.1)
     if kind == "uniform":
@@ -68,8 +68,8 @@ def _ops(kind: str):
 @pytest.mark.parametrize("kind", ["uniform", "symmetric", "stretched"])
 @pytest.mark.parametrize("shift", [0.0, -3.0e2, -3.0e6])
 def test_fast_elliptic_solvers_solve_the_assembled_system(kind, shift):
-    from nhswim.cfd.fast_poisson import make_fast_solver, mirror_symmetric
-    from nhswim.cfd.poisson import assemble
+    from nhswim.cfd.backend.fast_poisson import make_fast_solver, mirror_symmetric
+    from nhswim.cfd.flow.poisson import assemble
 
     rng = np.random.default_rng(7)
     for opx, opy in _ops(kind):
@@ -95,7 +95,7 @@ def test_fast_elliptic_solvers_solve_the_assembled_system(kind, shift):
 
 
 def _bench(backend_name: str, steps: int):
-    from nhswim.cfd.bench import _solver, bench_grid
+    from nhswim.cfd.backend.bench import _solver, bench_grid
 
     backend.set_backend(backend_name)
     sv, s = _solver(bench_grid(96, 64, True), "auto")
@@ -120,7 +120,7 @@ def test_one_step_agrees_to_round_off_and_the_explicit_terms_exactly(restore_bac
 
 @needs_numba
 def test_slot_car_300_steps_agree_on_both_backends(restore_backend):
-    from nhswim.cfd.slotcar_run import build_slotcar, slotcar_config
+    from nhswim.cfd.slotcar.case import build_slotcar, slotcar_config
 
     out = {}
     for name in ("numpy", "numba"):
@@ -146,9 +146,9 @@ def test_slot_car_300_steps_agree_on_both_backends(restore_backend):
 @pytest.mark.parametrize("retraction", [0.0, 0.7])
 def test_compiled_fin_fractions_equal_the_numpy_ones(restore_backend, retraction):
     """The compiled band update gives the NumPy path's faces and, to round-off, fractions."""
-    from nhswim.cfd.grid import slot_car_grid
-    from nhswim.cfd.ibm import ImmersedBoundary
-    from nhswim.cfd.slotcar import FinMotion, RotationState, SlotCarGeometry
+    from nhswim.cfd.flow.grid import slot_car_grid
+    from nhswim.cfd.immersed.ibm import ImmersedBoundary
+    from nhswim.cfd.slotcar.geometry import FinMotion, RotationState, SlotCarGeometry
 
     grid = slot_car_grid("coarse")
     geo = SlotCarGeometry(fin_length=0.5, fin_leading_edge=0.5)
@@ -171,7 +171,7 @@ def test_compiled_fin_fractions_equal_the_numpy_ones(restore_backend, retraction
 @needs_numba
 @pytest.mark.parametrize("box", [False, True])
 def test_taylor_green_on_both_backends(restore_backend, box):
-    from nhswim.cfd.verify import taylor_green_errors
+    from nhswim.cfd.verification.flows import taylor_green_errors
 
     res = {}
     for name in ("numpy", "numba"):
@@ -187,7 +187,7 @@ def test_taylor_green_on_both_backends(restore_backend, box):
 
 @needs_numba
 def test_resume_is_bit_identical_on_the_numba_backend(tmp_path, restore_backend):
-    from nhswim.cfd.run import _load_checkpoint, read_series, resume, run_case
+    from nhswim.cfd.runs.run import _load_checkpoint, read_series, resume, run_case
 
     backend.set_backend("numba")
     opts = {"resolution": "C0", "max_periods": 2, "checkpoint_every": 1000, "progress": False}

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from nhswim.cfd import BoundaryConditions, Grid, Solver
-from nhswim.cfd.bodies import Body, Circle, NacaFoil, Plate, Union
-from nhswim.cfd.coupling import ImmersedFlow
-from nhswim.cfd.forces import ControlVolume, centre_of_pressure, chord_distribution
-from nhswim.cfd.grid import stretched_axis, uniform_axis
-from nhswim.cfd.ibm import ImmersedBoundary, Patch
-from nhswim.cfd.motion import PrescribedMotion
+from nhswim.cfd.flow.grid import stretched_axis, uniform_axis
+from nhswim.cfd.immersed.coupling import ImmersedFlow
+from nhswim.cfd.immersed.ibm import ImmersedBoundary, Patch
+from nhswim.cfd.immersed.loads import ControlVolume, centre_of_pressure, chord_distribution
+from nhswim.cfd.immersed.motion import PrescribedMotion
+from nhswim.cfd.immersed.shapes import Body, Circle, NacaFoil, Plate, Union
 
 
 def _axis(lo, hi, flo, fhi, d, ratio=1.1):

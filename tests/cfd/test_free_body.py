@@ -28,16 +28,16 @@ import numpy as np
 import pytest
 
 from nhswim.cfd import BoundaryConditions, Grid, Solver, stretched_axis
-from nhswim.cfd.bodies import Body, Circle, Plate
-from nhswim.cfd.coupling import (
+from nhswim.cfd.errors import CFDBlowUp
+from nhswim.cfd.immersed.coupling import (
     CouplingError,
     ExplicitCoupling,
     ImmersedFlow,
     SubIterations,
     make_coupling,
 )
-from nhswim.cfd.errors import CFDBlowUp
-from nhswim.cfd.motion import FreeMotion
+from nhswim.cfd.immersed.motion import FreeMotion
+from nhswim.cfd.immersed.shapes import Body, Circle, Plate
 
 R = 0.5
 MA = math.pi * R**2  # potential-flow added mass of the cylinder
@@ -205,7 +205,7 @@ def test_sub_iterations_report_non_convergence_and_leave_the_state():
 
 
 def test_control_volume_force_matches_the_load_on_the_free_cylinder():
-    forces = pytest.importorskip("nhswim.cfd.forces")
+    forces = pytest.importorskip("nhswim.cfd.immersed.loads")
     mot = FreeMotion(mass=0.5 * MA, free=("x",), external_force=(1.0, 0.0))
     flow, s = _setup(16, Circle(R), mot, 0.01, SubIterations())
     cv = forces.ControlVolume(flow, (-0.875, 0.875, -0.875, 0.875))

@@ -8,9 +8,17 @@ import numpy as np
 import pytest
 
 from nhswim.cfd import BoundaryConditions, Grid, Solver, uniform_axis
-from nhswim.cfd.bodies import Annulus, Body, Circle, NacaFoil, Plate, Union, shape_from_dict
-from nhswim.cfd.ibm import ImmersedBoundary, smoothed_heaviside
-from nhswim.cfd.motion import FreeMotion, PrescribedMotion
+from nhswim.cfd.immersed.ibm import ImmersedBoundary, smoothed_heaviside
+from nhswim.cfd.immersed.motion import FreeMotion, PrescribedMotion
+from nhswim.cfd.immersed.shapes import (
+    Annulus,
+    Body,
+    Circle,
+    NacaFoil,
+    Plate,
+    Union,
+    shape_from_dict,
+)
 
 
 def test_analytic_distances():
@@ -115,7 +123,7 @@ def test_prescribed_rates_and_free_motion_trapezoid():
 
 
 def test_fixed_cylinder_zero_interior_velocity_in_a_stream():
-    from nhswim.cfd.coupling import ImmersedFlow
+    from nhswim.cfd.immersed.coupling import ImmersedFlow
 
     ax = uniform_axis(48, -3.0, 3.0)
     g = Grid(ax, uniform_axis(32, -2.0, 2.0))

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from nhswim.cfd import verify_moving as vm
+from nhswim.cfd.verification import moving as vm
 
 
 def test_morison_projection_recovers_coefficients():

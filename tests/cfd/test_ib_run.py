@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from scipy.io import netcdf_file
 
-from nhswim.cfd.body_config import ImmersedCase, body_config, motion_from_config
-from nhswim.cfd.cases import build_case, case_config
-from nhswim.cfd.cylinder import cylinder_grid
-from nhswim.cfd.run import read_series, resume, run_case, run_status
+from nhswim.cfd.immersed.config import ImmersedCase, body_config, motion_from_config
+from nhswim.cfd.runs.cases import build_case, case_config
+from nhswim.cfd.runs.run import read_series, resume, run_case, run_status
+from nhswim.cfd.verification.cylinder import cylinder_grid
 
 HAVE_ARROW = importlib.util.find_spec("pyarrow") is not None
 
@@ -318,8 +318,8 @@ def test_cli_bad_body_options_exit_2(tmp_path, capsys):
 
 
 @pytest.mark.skipif(
-    importlib.util.find_spec("nhswim.cfd.verify_ib") is None,
-    reason="nhswim.cfd.verify_ib is not there yet",
+    importlib.util.find_spec("nhswim.cfd.verification.immersed") is None,
+    reason="nhswim.cfd.verification.immersed is not there yet",
 )
 def test_cli_verify_cylinder_runs(capsys):
     code, out = _main(

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from nhswim.cfd.verify_ib import (
+from nhswim.cfd.verification.immersed import (
     CYLINDER_REFERENCES,
     run_cylinder,
     shedding_statistics,

@@ -23,9 +23,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nhswim.cfd.boundary import BoundaryConditions
-from nhswim.cfd.grid import Grid, uniform_axis
-from nhswim.cfd.solver import FlowState, Solver
+from nhswim.cfd.flow.boundary import BoundaryConditions
+from nhswim.cfd.flow.grid import Grid, uniform_axis
+from nhswim.cfd.flow.solver import FlowState, Solver
 
 N = 16  # cells per side of the unit periodic square
 NU = 0.2  # kinematic viscosity, L^2/T

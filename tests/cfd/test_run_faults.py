@@ -23,8 +23,8 @@ import numpy as np
 import pytest
 
 from nhswim.cfd import CheckpointError
-from nhswim.cfd import _runfolder as rf
-from nhswim.cfd.run import resume, run_case, run_status
+from nhswim.cfd.runs import _runfolder as rf
+from nhswim.cfd.runs.run import resume, run_case, run_status
 
 OPTS = {"n": 16, "t_end": 1.0, "checkpoint_every": 7, "series_every": 3}
 

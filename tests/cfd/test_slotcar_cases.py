@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from nhswim.cfd.slotcar_cases import (
+from nhswim.cfd.slotcar.cases import (
     SLOTCAR_CASES,
     TABLE2,
     group_viscosity,

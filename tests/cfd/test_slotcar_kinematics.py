@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from nhswim.cfd.slotcar import (
+from nhswim.cfd.slotcar.geometry import (
     FinMotion,
     RotationState,
     SlotCarGeometry,

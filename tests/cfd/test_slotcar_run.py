@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from nhswim.cfd.slotcar_run import build_slotcar, is_slotcar_case, slotcar_config
+from nhswim.cfd.slotcar.case import build_slotcar, is_slotcar_case, slotcar_config
 
 
 def test_config_validation_names_the_field():
@@ -55,7 +55,7 @@ def test_two_periods_on_the_tiniest_grid_and_the_state_round_trip():
 
 
 def test_run_folder_resume_is_bit_identical(tmp_path):
-    from nhswim.cfd.run import _load_checkpoint, read_series, resume, run_case, run_status
+    from nhswim.cfd.runs.run import _load_checkpoint, read_series, resume, run_case, run_status
 
     opts = {"resolution": "C0", "max_periods": 2, "checkpoint_every": 1000, "progress": False}
     run_case("case4", tmp_path / "a", max_steps=40, **opts)
@@ -128,7 +128,7 @@ def test_cli_runs_a_table2_case_and_reports_swim_numbers(tmp_path, capsys):
 
 
 def test_subiterated_slot_car_resumes_bit_identically_and_agrees_with_explicit(tmp_path):
-    from nhswim.cfd.run import _load_checkpoint, read_series, resume, run_case
+    from nhswim.cfd.runs.run import _load_checkpoint, read_series, resume, run_case
 
     opts = {
         "resolution": "C0",
@@ -158,7 +158,7 @@ def test_fin_load_agrees_with_a_control_volume_around_the_fin():
     # the load that drives the slot car (forcing plus the fields' interior momentum) against
     # an independent momentum balance on a box around the fin: convective and pressure and
     # viscous fluxes through its faces and the change of the fluid momentum inside
-    from nhswim.cfd.forces import ControlVolume
+    from nhswim.cfd.immersed.loads import ControlVolume
 
     case, s = build_slotcar(slotcar_config("case4", resolution="C0", max_periods=1))
     for _ in range(5):
@@ -183,8 +183,8 @@ def test_fin_load_agrees_with_a_control_volume_around_the_fin():
 def test_case_table_on_an_executor_equals_the_serial_runs(tmp_path):
     from concurrent.futures import ThreadPoolExecutor
 
-    from nhswim.cfd.run import read_series
-    from nhswim.cfd.slotcar_run import run_table
+    from nhswim.cfd.runs.run import read_series
+    from nhswim.cfd.runs.table import run_table
 
     opts = {"resolution": "C0", "max_periods": 1, "max_steps": 6}
     with ThreadPoolExecutor(2) as ex:

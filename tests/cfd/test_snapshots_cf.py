@@ -16,8 +16,8 @@ import pytest
 from scipy.io import netcdf_file
 
 import nhswim
-from nhswim.cfd.cases import taylor_green_exact
-from nhswim.cfd.run import read_series, run_case
+from nhswim.cfd.runs.cases import taylor_green_exact
+from nhswim.cfd.runs.run import read_series, run_case
 
 NU = 0.1
 # 16 x 16 cells on the stretched box [0, pi]^2: adaptive steps of about 0.075
@@ -173,8 +173,8 @@ def test_xarray_reads_time_coordinates_bounds_and_units(run):
 def test_body_snapshot_holds_the_solid_fraction(tmp_path):
     # the initial state of the cylinder case, written directly: the solid fraction
     # integrates over the cells (widths from the bounds) to the disc's area pi/4
-    from nhswim.cfd.cases import build_case, case_config
-    from nhswim.cfd.run import write_snapshot
+    from nhswim.cfd.runs.cases import build_case, case_config
+    from nhswim.cfd.runs.run import write_snapshot
 
     solver, s = build_case(case_config("cylinder", resolution=8))
     path = write_snapshot(tmp_path / "snap.nc", solver, s, case="cylinder")

@@ -8,8 +8,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from nhswim.cfd.slotcar import FinMotion, RotationState, SlotCarGeometry
-from nhswim.cfd.swimming import (
+from nhswim.cfd.slotcar.geometry import FinMotion, RotationState, SlotCarGeometry
+from nhswim.cfd.slotcar.swimming import (
     aoa_snapshots,
     extrapolated_speed,
     period_table,

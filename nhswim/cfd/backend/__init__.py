@@ -1,0 +1,310 @@
+"""Compute backend of the CFD solver: the NumPy reference or compiled (Numba) kernels.
+
+Two implementations of the same fractional-step scheme exist:
+
+``"numpy"``
+    The reference: every stencil a sequence of whole-array NumPy operations,
+    the elliptic solves of :mod:`nhswim.cfd.flow.poisson`.  Always available; its
+    results do not depend on whether Numba is installed.
+``"numba"``
+    Fused compiled kernels (:mod:`nhswim.cfd.backend.fast`): the explicit
+    convection-diffusion terms in one pass per velocity component, the
+    projection and pressure update in a few passes, the batched tridiagonal
+    (Thomas) sweeps as compiled loops, and elliptic solves whose transform is
+    chosen per axis by cost.  It agrees with the NumPy path to round-off per
+    step (not bit for bit).  Needs the optional extra ``nhswim[fast]``
+    (``pip install "nhswim[fast]"``, which installs Numba).
+
+A run resumed from its checkpoint is bit-identical to an uninterrupted one
+when both use the same backend; resumed on the other backend it continues
+correctly but differs from the uninterrupted run by round-off (run folders
+do not record the backend).
+
+**The setting.**  The environment variable ``NHSWIM_CFD_BACKEND`` (``numpy``,
+``numba`` or ``auto``; default ``auto``: Numba when it can be imported, NumPy
+otherwise) gives the initial value; :func:`set_backend` changes it in a
+running process.  A :class:`~nhswim.cfd.flow.solver.Solver` reads the setting when
+it is built and keeps it in its ``backend`` attribute (which may also be
+assigned, ``"numpy"`` or ``"numba"``).
+
+**Threads.**  ``NHSWIM_CFD_THREADS`` or :func:`set_threads` sets the
+threads of the compiled kernels and of the :mod:`scipy.fft` transforms of the
+``"numba"`` backend, and, through ``threadpoolctl`` (installed with the
+extra), of the BLAS behind its dense eigenvector transforms (the NumPy path
+reads ``NHSWIM_CFD_THREADS`` for its transforms as before and leaves BLAS at
+its own ``OPENBLAS_NUM_THREADS`` / ``OMP_NUM_THREADS``).  The default is **one**
+thread: on a machine whose cores are all busy (the shared development machine,
+or several runs side by side) every parallel region waits for a descheduled
+worker, which was measured to make a step 2 to 10 times slower, not faster;
+on a quiet machine ``NHSWIM_CFD_THREADS=2`` (or more) lets the kernels use the
+other cores (see the performance page).  ``OMP_WAIT_POLICY`` defaults to
+``PASSIVE`` before the first kernel call (Numba's OpenMP workers sleep
+between parallel regions instead of spinning; spinning workers on busy cores
+made a step 30 times slower).  The result of a step does not depend
+on the thread count (every thread writes its own cells; no reduction is
+split between threads).
+
+**Compilation.**  The kernels are compiled on their first call and cached on
+disk (Numba's ``cache=True``, next to the package or in
+``NUMBA_CACHE_DIR``), so only the first process after an installation pays
+the compile time (measured on the performance page).
+
+Examples
+--------
+>>> from nhswim.cfd import backend
+>>> backend.set_backend("numpy")
+'numpy'
+>>> backend.get_backend()
+'numpy'
+>>> _ = backend.set_backend(None)  # back to the environment's choice
+"""
+
+from __future__ import annotations
+
+import os
+
+__all__ = [
+    "BACKENDS",
+    "get_backend",
+    "set_backend",
+    "numba_available",
+    "get_threads",
+    "set_threads",
+    "check_backend",
+]
+
+#: Backends a solver can use.
+BACKENDS = ("numpy", "numba")
+_ENV, _THREADS_ENV = "NHSWIM_CFD_BACKEND", "NHSWIM_CFD_THREADS"
+_state: dict = {"backend": None, "threads": None, "numba": None}
+
+
+def numba_available() -> bool:
+    """True when Numba can be imported (the ``nhswim[fast]`` extra is installed)."""
+    if _state.get("numba") is None:
+        try:
+            import numba  # noqa: F401
+        except ImportError:
+            _state["numba"] = False
+        else:
+            _state["numba"] = True
+    return _state["numba"]
+
+
+def check_backend(name: str) -> str:
+    """Validate a backend name (``"numpy"`` or ``"numba"``) and return it.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not one of :data:`BACKENDS`.
+    ImportError
+        If ``name`` is ``"numba"`` and Numba is not installed.
+    """
+    if name not in BACKENDS:
+        raise ValueError(f"backend = {name!r} is not one of {BACKENDS}")
+    if name == "numba" and not numba_available():
+        raise ImportError('backend "numba" needs Numba: pip install "nhswim[fast]"')
+    return name
+
+
+def _resolve(name: str | None) -> str:
+    if name is None:
+        name = os.environ.get(_ENV, "auto").strip().lower() or "auto"
+        if name not in (*BACKENDS, "auto"):
+            raise ValueError(f"{_ENV} = {name!r} is not one of {(*BACKENDS, 'auto')}")
+    if name == "auto":
+        return "numba" if numba_available() else "numpy"
+    return check_backend(name)
+
+
+def get_backend() -> str:
+    """The backend new solvers use: ``"numpy"`` or ``"numba"``.
+
+    Returns
+    -------
+    str
+        The setting of :func:`set_backend`, or, before any call of it, that of
+        ``NHSWIM_CFD_BACKEND`` (``auto``, the default, resolves to ``"numba"``
+        when Numba can be imported and to ``"numpy"`` otherwise).
+
+    See Also
+    --------
+    nhswim.cfd.set_backend : Change the setting.
+    nhswim.cfd.get_threads : Threads of the ``"numba"`` backend.
+    nhswim.cfd.Solver : Reads the setting when it is built (its ``backend``).
+
+    Examples
+    --------
+    The setting is one of the two backends, whichever the environment chose:
+
+    >>> from nhswim.cfd import get_backend, set_backend
+    >>> get_backend() in ("numpy", "numba")
+    True
+    >>> set_backend("numpy")
+    'numpy'
+    >>> get_backend()
+    'numpy'
+    >>> _ = set_backend(None)  # back to the environment's choice
+    """
+    if _state["backend"] is None:
+        _state["backend"] = _resolve(None)
+    return _state["backend"]
+
+
+def set_backend(name: str | None) -> str:
+    """Set the backend of solvers built from now on and return it.
+
+    Parameters
+    ----------
+    name : str or None
+        ``"numpy"``, ``"numba"``, ``"auto"`` (Numba when installed), or None
+        for the value of ``NHSWIM_CFD_BACKEND`` (``auto`` when unset).
+
+    Returns
+    -------
+    str
+        The backend now in force, ``"numpy"`` or ``"numba"`` (``"auto"`` and
+        None resolved).
+
+    Raises
+    ------
+    ValueError
+        If ``name`` (or ``NHSWIM_CFD_BACKEND``, for None) is not one of the
+        names above.
+    ImportError
+        If ``name`` is ``"numba"`` and Numba is not installed.
+
+    See Also
+    --------
+    nhswim.cfd.get_backend : The current setting.
+    nhswim.cfd.set_threads : Threads of the ``"numba"`` backend.
+    nhswim.cfd.Solver : Its ``backend`` attribute overrides the setting per solver.
+
+    Notes
+    -----
+    Solvers already built keep the backend they were built with.  Both
+    backends give the same step to round-off, so a Taylor-Green vortex decays
+    at the same rate on either (second example).
+
+    Examples
+    --------
+    >>> from nhswim.cfd import get_backend, set_backend
+    >>> set_backend("numpy")
+    'numpy'
+    >>> get_backend()
+    'numpy'
+    >>> _ = set_backend(None)  # back to the environment's choice
+
+    One step of the 16 x 16 periodic Taylor-Green vortex (``nu = 0.1``,
+    ``dt = 0.05``) on the NumPy backend and on the environment's choice (both
+    when that is ``"numba"``): the amplitude of ``u``
+    falls by ``exp(-nu k_h^2 dt)`` with the discrete wavenumber ``k_h^2 = 2
+    (4/h^2) sin^2(h/2) = 1.9744`` (``h = 2 pi/16``), on both:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import BoundaryConditions, Grid, Solver, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 2 * np.pi, periodic=True)
+    >>> bc = BoundaryConditions("periodic", "periodic", "periodic", "periodic")
+    >>> decay = []
+    >>> for name in sorted({"numpy", get_backend()}):
+    ...     _ = set_backend(name)
+    ...     solver = Solver(Grid(ax, ax), bc, nu=0.1, dt=0.05)
+    ...     s = solver.state_from_functions(lambda x, y: np.sin(x) * np.cos(y),
+    ...                                     lambda x, y: -np.cos(x) * np.sin(y))
+    ...     u0 = np.abs(s.u).max()
+    ...     decay.append(round(float(np.abs(solver.step(s).u).max() / u0), 6))
+    >>> _ = set_backend(None)
+    >>> print(set(decay), round(float(np.exp(-0.1 * 1.9744297 * 0.05)), 6))
+    {0.990176} 0.990176
+    """
+    _state["backend"] = _resolve(name)
+    return _state["backend"]
+
+
+def get_threads() -> int:
+    """Threads of the compiled kernels and FFT transforms of the numba backend (default 1).
+
+    Returns
+    -------
+    int
+        The count of :func:`set_threads`, or, before any call of it, that of
+        ``NHSWIM_CFD_THREADS`` (1 when unset or below 1).
+
+    Raises
+    ------
+    ValueError
+        If ``NHSWIM_CFD_THREADS`` is set to something that is not an integer.
+
+    See Also
+    --------
+    nhswim.cfd.set_threads : Change the count.
+    nhswim.cfd.get_backend : The backend these threads belong to.
+
+    Examples
+    --------
+    >>> from nhswim.cfd import get_threads, set_threads
+    >>> set_threads(2)
+    2
+    >>> get_threads()
+    2
+    >>> _ = set_threads(None)  # back to NHSWIM_CFD_THREADS (1 when unset)
+    >>> get_threads() >= 1
+    True
+    """
+    if _state["threads"] is None:
+        env = os.environ.get(_THREADS_ENV, "").strip()
+        try:
+            n = int(env) if env else 0
+        except ValueError:
+            raise ValueError(f"{_THREADS_ENV} = {env!r} is not an integer") from None
+        _state["threads"] = n if n >= 1 else 1
+    return _state["threads"]
+
+
+def set_threads(n: int | None) -> int:
+    """Set the thread count (``None``: from ``NHSWIM_CFD_THREADS``, default 1).
+
+    Parameters
+    ----------
+    n : int or None
+        Threads of the compiled kernels, of the ``scipy.fft`` transforms
+        and of the BLAS of the ``"numba"`` backend, in ``[1, 1024]``; None
+        reads ``NHSWIM_CFD_THREADS`` again.
+
+    Returns
+    -------
+    int
+        The thread count now in force (as :func:`get_threads` returns it).
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not an integer in ``[1, 1024]``.
+
+    See Also
+    --------
+    nhswim.cfd.get_threads : The current count.
+    nhswim.cfd.set_backend : Choose the backend.
+
+    Notes
+    -----
+    The result of a step does not depend on the thread count (every thread
+    writes its own cells); only its wall time does.
+
+    Examples
+    --------
+    >>> from nhswim.cfd import set_threads
+    >>> set_threads(4)
+    4
+    >>> try:
+    ...     set_threads(0)
+    ... except ValueError as exc:
+    ...     print(exc)
+    threads = 0 is not an integer in the allowed range [1, 1024]
+    >>> _ = set_threads(None)  # back to NHSWIM_CFD_THREADS (1 when unset)
+    """
+    if n is not None and (isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 1024):
+        raise ValueError(f"threads = {n!r} is not an integer in the allowed range [1, 1024]")
+    _state["threads"] = n
+    return get_threads()

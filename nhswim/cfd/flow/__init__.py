@@ -1,0 +1,14 @@
+"""The flow solver core: the fractional step of the incompressible Navier-Stokes equations.
+
+- :mod:`~nhswim.cfd.flow.grid` -- staggered (MAC) grids and their uniform,
+  mapped and stretched axes, the named slot-car resolutions;
+- :mod:`~nhswim.cfd.flow.operators` -- one-dimensional difference operators
+  on cell centres and faces;
+- :mod:`~nhswim.cfd.flow.boundary` -- boundary conditions of the four sides
+  (walls, inflow, convective outflow, free slip, periodic);
+- :mod:`~nhswim.cfd.flow.poisson` -- the elliptic (Poisson and Helmholtz)
+  solvers: separable by transforms or eigenvectors, or sparse direct;
+- :mod:`~nhswim.cfd.flow.solver` -- the time step (explicit terms,
+  predictor with the body-force hook, projection, pressure update) and the
+  flow state.
+"""

@@ -1,0 +1,568 @@
+"""Fast solvers for the separable elliptic problems of the fractional-step scheme.
+
+Both the pressure Poisson equation and the Crank-Nicolson Helmholtz
+equations have the form
+
+.. math:: (D_x \\oplus D_y + \\sigma I)\\, x = r,
+
+where :math:`D_x, D_y` are 1-D second-difference operators
+(:class:`~nhswim.cfd.flow.operators.Op1D`) and :math:`\\sigma` is ``0`` (Poisson)
+or ``-2/(\\nu \\Delta t)`` (Helmholtz).  The grid never changes, so the
+operator is diagonalised once along one direction and factorised once along
+the other; every solve reuses the factors.
+
+Every implementation follows the small :class:`PressureSolver` interface
+(``solve``, ``name``, ``shape``).  :func:`make_solver` picks one:
+
+* a direction uniform with the same kind of end at both ends (and an
+  FFT-friendly length): ``"dct2"``, ``"dst2"`` or ``"dst1"`` fast transform
+  along it (:mod:`scipy.fft`), batched tridiagonal (Thomas) along the other;
+* both directions stretched: ``"eig"``, dense eigenvectors along the shorter
+  direction (fast diagonalisation), Thomas along the other;
+* one direction periodic: ``"eig"`` along the periodic direction;
+* both directions periodic: ``"eig"`` along both (diagonal solve);
+* ``method="splu"``: sparse LU, factorised once;
+* ``method="spsolve"``: :func:`scipy.sparse.linalg.spsolve` on every call
+  (the benchmark's baseline).
+
+The singular all-Neumann (or periodic) Poisson problem is handled by
+removing the area-weighted mean of the right-hand side (the compatibility
+condition; it is round-off when the boundary fluxes balance) and pinning the
+constant mode, so the solution is unique and solves the original equations.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+import scipy.fft as sfft
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from nhswim.cfd.flow._array import xp
+from nhswim.cfd.flow.operators import Op1D
+
+__all__ = [
+    "PressureSolver",
+    "SeparableSolver",
+    "SparseLUSolver",
+    "SpsolveSolver",
+    "assemble",
+    "make_solver",
+    "SOLVER_METHODS",
+]
+
+SOLVER_METHODS = ("auto", "eig", "splu", "spsolve")
+#: Threads of the fast transforms (``NHSWIM_CFD_THREADS`` overrides; BLAS has its own
+#: ``OPENBLAS_NUM_THREADS`` / ``OMP_NUM_THREADS``).
+_WORKERS = max(1, int(os.environ.get("NHSWIM_CFD_THREADS", 0)) or os.cpu_count() or 1)
+
+
+@runtime_checkable
+class PressureSolver(Protocol):
+    """Interface of every elliptic solver: ``x = solver.solve(r)``.
+
+    Attributes
+    ----------
+    name : str
+        Short name of the method (``"dct2"``, ``"dst2"``, ``"dst1"``,
+        ``"eig"``, ``"splu"`` or ``"spsolve"``).
+    shape : tuple of int
+        Shape ``(nx, ny)`` of the unknowns and of the right-hand side.
+
+    See Also
+    --------
+    nhswim.cfd.make_solver : Builds the right implementation.
+    nhswim.cfd.SeparableSolver : Fast diagonalisation (the default).
+    nhswim.cfd.SparseLUSolver : Sparse LU, factorised once.
+    nhswim.cfd.SpsolveSolver : Sparse solve on every call (the baseline).
+
+    Examples
+    --------
+    Every method is a ``PressureSolver`` (a runtime-checkable protocol) and
+    gives the same solution of the singular Neumann Poisson problem up to
+    its free constant (``p`` has zero mean, and so does its Laplacian):
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> x, y = np.meshgrid(ax.centres, ax.centres, indexing="ij")
+    >>> p = np.cos(np.pi * x) * np.cos(np.pi * y)
+    >>> from nhswim.cfd import PressureSolver, make_solver
+    >>> sols = []
+    >>> for method in ("auto", "splu", "spsolve"):
+    ...     solver = make_solver(op, op, method=method)
+    ...     q = solver.solve(-2 * np.pi**2 * p)
+    ...     sols.append(q - q.mean())
+    ...     print(solver.name, solver.shape, isinstance(solver, PressureSolver))
+    dct2 (16, 16) True
+    splu (16, 16) True
+    spsolve (16, 16) True
+    >>> float(max(np.abs(s - sols[0]).max() for s in sols)) < 1e-12
+    True
+    """
+
+    name: str
+    shape: tuple[int, int]
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """Return ``x`` with ``(D_x (+) D_y + shift) x = rhs``; ``rhs`` is not modified."""
+        ...
+
+
+def _largest_prime_factor(n: int) -> int:
+    f, big = 2, 1
+    while f * f <= n:
+        while n % f == 0:
+            big, n = f, n // f
+        f += 1
+    return max(big, n)
+
+
+def _fft_friendly(op: Op1D) -> bool:
+    """True when the fast transform of ``op`` has a length with prime factors <= 13.
+
+    pocketfft falls back to Bluestein's algorithm for large prime factors,
+    which was measured 3-5 times slower than dense eigenvectors here.
+    """
+    n = op.n + 1 if op.fast_kind == "dst1" else op.n
+    return _largest_prime_factor(n) <= 13
+
+
+def _project(rhs: np.ndarray, wx: np.ndarray, wy: np.ndarray) -> np.ndarray:
+    """Remove the weighted mean so that ``sum(wx wy rhs) = 0`` (compatibility)."""
+    area = wx[:, None] * wy[None, :]
+    return rhs - (area * rhs).sum() / area.sum()
+
+
+class SeparableSolver:
+    """Fast diagonalisation along one direction, batched Thomas along the other.
+
+    Parameters
+    ----------
+    opx, opy : Op1D
+        Operators along x and y (shapes of the unknowns ``(opx.n, opy.n)``).
+    shift : float
+        The constant ``sigma`` (1/length^2); 0 for the Poisson equation.
+    force_eig : bool
+        Use dense eigenvectors even where a fast transform applies.
+
+    See Also
+    --------
+    nhswim.cfd.make_solver : Chooses this solver unless told otherwise.
+    nhswim.cfd.SparseLUSolver : The same problem by sparse LU.
+    nhswim.cfd.PressureSolver : The interface.
+    nhswim.cfd.Op1D : The 1-D operators along x and y.
+
+    Notes
+    -----
+    Set-up cost: one dense symmetric eigen-decomposition of size ``n_k`` (or
+    none with a fast transform) and one Thomas factorisation of ``n_t x n_k``
+    entries; memory 16 bytes per unknown.  ``set_shift`` refactorises only
+    the tridiagonal part (used when the time step changes).
+
+    Examples
+    --------
+    ``cos(pi x) cos(pi y)`` sampled at the cell centres of 16 x 16 uniform
+    cells of the unit square is an eigenvector of the Neumann operator,
+    ``D_x (+) D_y`` times it is ``2 lam`` times it with ``lam = -(4/h^2)
+    sin^2(pi h/2) = -9.837936`` (``h = 1/16``), so the Helmholtz problem with
+    the shift ``-100`` and the right-hand side ``(2 lam - 100) p`` has the
+    solution ``p`` to round-off:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> x, y = np.meshgrid(ax.centres, ax.centres, indexing="ij")
+    >>> p = np.cos(np.pi * x) * np.cos(np.pi * y)
+    >>> lam = -(4 * 16**2) * np.sin(np.pi / 32) ** 2
+    >>> round(float(lam), 6)
+    -9.837936
+    >>> from nhswim.cfd import SeparableSolver
+    >>> solver = SeparableSolver(op, op, shift=-100.0)
+    >>> solver.name, solver.describe()
+    ('dct2', 'fast DCT2 along y, batched Thomas along x')
+    >>> float(np.abs(solver.solve((2 * lam - 100.0) * p) - p).max()) < 1e-12
+    True
+
+    A new shift refactorises only the tridiagonal part; with the shift
+    ``-50`` the same right-hand side gives ``p`` scaled by ``(2 lam - 100)
+    / (2 lam - 50)``:
+
+    >>> solver.set_shift(-50.0)
+    >>> q = solver.solve((2 * lam - 100.0) * p)
+    >>> round(float(q[0, 0] / p[0, 0]), 6), round(float((2 * lam - 100) / (2 * lam - 50)), 6)
+    (1.717609, 1.717609)
+
+    On a stretched axis no fast transform applies and dense eigenvectors
+    are used along one direction:
+
+    >>> from nhswim.cfd import mapped_axis
+    >>> om = centre_operator(mapped_axis(16, 0.0, 1.0, 0.5), "neumann", "neumann")
+    >>> SeparableSolver(om, om).describe()
+    'dense eigenvectors along y, batched Thomas along x'
+    """
+
+    def __init__(self, opx: Op1D, opy: Op1D, shift: float = 0.0, *, force_eig: bool = False):
+        self.opx, self.opy = opx, opy
+        self.shape = (opx.n, opy.n)
+        ops = (opx, opy)
+        per = [op.periodic for op in ops]
+        fast = [None if force_eig or not _fft_friendly(op) else op.fast_kind for op in ops]
+        if per[0] and per[1]:
+            self.k_axis, self.t_axis = 1, None
+        elif per[0] or per[1]:
+            self.k_axis = 0 if per[0] else 1
+            self.t_axis = 1 - self.k_axis
+        elif fast[1]:
+            self.k_axis, self.t_axis = 1, 0
+        elif fast[0]:
+            self.k_axis, self.t_axis = 0, 1
+        else:
+            self.k_axis = 0 if opx.n < opy.n else 1
+            self.t_axis = 1 - self.k_axis
+        self.singular = opx.singular and opy.singular
+        self._wx, self._wy = opx.weights, opy.weights
+        self._kinds = [fast[a] if not per[a] else None for a in (0, 1)]
+        self._eig = {}
+        for a in (0, 1):
+            if a == self.k_axis or self.t_axis is None:
+                self._eig[a] = self._decompose(ops[a], self._kinds[a])
+        kind = self._kinds[self.k_axis] or "eig"
+        self.name = kind
+        self.shift = None
+        self.set_shift(shift)
+
+    @staticmethod
+    def _decompose(op: Op1D, kind: str | None):
+        """Eigenvalues and (for dense) eigenvectors of one operator."""
+        if kind is not None:
+            return op.fast_eigenvalues(), None, None
+        s = np.sqrt(op.weights)
+        t = op.dense() * op.weights[:, None]  # T = W D, symmetric
+        t = 0.5 * (t + t.T)
+        sym = t / s[:, None] / s[None, :]
+        lam, q = np.linalg.eigh(sym)
+        # forward x_hat = Q^T W^(1/2) x and inverse x = W^(-1/2) Q x_hat along the last
+        # axis, with the weights folded into the matrices (one GEMM each, no scaling pass)
+        fwd = xp.asarray(s[:, None] * q)
+        inv = xp.asarray(np.ascontiguousarray(q.T / s[None, :]))
+        return lam, fwd, inv
+
+    def set_shift(self, shift: float) -> None:
+        """Refactorise for a new constant ``shift`` (cheap: tridiagonal part only)."""
+        shift = float(shift)
+        if shift == self.shift:
+            return
+        self.shift = shift
+        pin = self.singular and shift == 0.0
+        if self.t_axis is None:
+            lam = self._eig[0][0][:, None] + self._eig[1][0][None, :] + shift
+            if pin:
+                lam.flat[np.argmin(np.abs(lam))] = np.inf
+            self._inv_lam = xp.asarray(1.0 / lam)
+            self._pin = None
+            return
+        lam = self._eig[self.k_axis][0] + shift
+        op_t = self.opy if self.t_axis == 1 else self.opx
+        # Thomas factors of the rows of D_t + lam_k (not symmetrised: no scaling pass)
+        lo, di, up = op_t.lower, op_t.diag, op_t.upper
+        n_t, n_k = op_t.n, lam.size
+        m = np.zeros((n_t, n_k))
+        ibp = np.empty((n_t, n_k))
+        bp = di[0] + lam
+        ibp[0] = 1.0 / bp
+        with np.errstate(divide="ignore"):  # the pinned singular row is replaced below
+            for j in range(1, n_t):  # a loop over grid lines, vectorised over modes
+                m[j] = lo[j] / bp
+                bp = di[j] + lam - m[j] * up[j - 1]
+                ibp[j] = 1.0 / bp
+        self._pin = None
+        if pin:
+            k0 = int(np.argmin(np.abs(lam)))
+            ibp[-1, k0] = 1.0  # last row replaced by x = 0: fixes the constant
+            self._pin = k0
+        self._m, self._ibp = xp.asarray(m), xp.asarray(ibp)
+        self._up = [float(v) for v in up]
+
+    # -- transforms along the last axis of a (n_t, n_k) work array ----------
+    def _forward(self, a: np.ndarray, axis: int) -> np.ndarray:
+        kind = self._kinds[axis]
+        lam, q, s = self._eig[axis]
+        if q is None:
+            typ = {"dct2": 2, "dst2": 2, "dst1": 1}[kind]
+            f = sfft.dct if kind == "dct2" else sfft.dst
+            return f(a, type=typ, axis=-1, norm="ortho", workers=_WORKERS)
+        return a @ q
+
+    def _inverse(self, a: np.ndarray, axis: int) -> np.ndarray:
+        kind = self._kinds[axis]
+        lam, q, s = self._eig[axis]
+        if q is None:
+            typ = {"dct2": 2, "dst2": 2, "dst1": 1}[kind]
+            f = sfft.idct if kind == "dct2" else sfft.idst
+            return f(a, type=typ, axis=-1, norm="ortho", workers=_WORKERS, overwrite_x=True)
+        return a @ s
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """Solve ``(D_x (+) D_y + shift) x = rhs`` for ``x`` of shape ``shape``."""
+        if rhs.shape != self.shape:
+            raise ValueError(f"rhs shape {rhs.shape} does not match solver shape {self.shape}")
+        if self.singular and self.shift == 0.0:
+            rhs = _project(rhs, self._wx, self._wy)
+        if self.t_axis is None:
+            _, fx, ix = self._eig[0]
+            _, fy, iy = self._eig[1]
+            h = fx.T @ rhs @ fy
+            h *= self._inv_lam
+            return ix.T @ h @ iy
+        work = rhs if self.k_axis == 1 else rhs.T
+        d = self._forward(work, self.k_axis)  # a new array: rhs is not modified
+        m, ibp, up = self._m, self._ibp, self._up
+        tmp = xp.empty(d.shape[1])
+        n_t = d.shape[0]
+        for j in range(1, n_t):  # forward elimination, one grid line at a time
+            xp.multiply(m[j], d[j - 1], out=tmp)
+            xp.subtract(d[j], tmp, out=d[j])
+        if self._pin is not None:
+            d[-1, self._pin] = 0.0
+        d[-1] *= ibp[-1]
+        for j in range(n_t - 2, -1, -1):  # back substitution
+            xp.multiply(d[j + 1], up[j], out=tmp)
+            xp.subtract(d[j], tmp, out=tmp)
+            xp.multiply(tmp, ibp[j], out=d[j])
+        x = self._inverse(d, self.k_axis)
+        return x if self.k_axis == 1 else xp.ascontiguousarray(x.T)
+
+    def describe(self) -> str:
+        """Human-readable account of the method."""
+        ax = "xy"
+        if self.t_axis is None:
+            return "dense eigenvectors along x and y (doubly periodic), diagonal solve"
+        how = "dense eigenvectors" if self.name == "eig" else f"fast {self.name.upper()}"
+        return f"{how} along {ax[self.k_axis]}, batched Thomas along {ax[self.t_axis]}"
+
+
+def assemble(opx: Op1D, opy: Op1D, shift: float = 0.0) -> sp.csr_matrix:
+    """Sparse matrix of ``D_x (+) D_y + shift`` (row-major unknown ordering ``i * ny + j``)."""
+    ax = sp.csr_matrix(opx.dense())
+    ay = sp.csr_matrix(opy.dense())
+    n = opx.n * opy.n
+    return (
+        sp.kron(ax, sp.identity(opy.n)) + sp.kron(sp.identity(opx.n), ay) + shift * sp.identity(n)
+    ).tocsr()
+
+
+class _SparseBase:
+    def __init__(self, opx: Op1D, opy: Op1D, shift: float = 0.0):
+        self.opx, self.opy = opx, opy
+        self.shape = (opx.n, opy.n)
+        self._build(shift)
+
+    def set_shift(self, shift: float) -> None:
+        """Re-assemble (and, for LU, refactorise) for a new shift."""
+        if float(shift) != self.shift:
+            self._build(shift)
+
+    def _build(self, shift: float) -> None:
+        opx, opy = self.opx, self.opy
+        self.shift = float(shift)
+        self.singular = opx.singular and opy.singular and self.shift == 0.0
+        a = assemble(opx, opy, shift).tolil()
+        if self.singular:  # replace the last equation by x_last = 0
+            a[-1, :] = 0.0
+            a[-1, -1] = 1.0
+        self.matrix = a.tocsc()
+
+    def _rhs(self, rhs: np.ndarray) -> np.ndarray:
+        if rhs.shape != self.shape:
+            raise ValueError(f"rhs shape {rhs.shape} does not match solver shape {self.shape}")
+        b = _project(rhs, self.opx.weights, self.opy.weights) if self.singular else rhs
+        b = np.array(b, dtype=float).ravel()
+        if self.singular:
+            b[-1] = 0.0
+        return b
+
+
+class SparseLUSolver(_SparseBase):
+    """Sparse LU (SuperLU) of the assembled operator, factorised once.
+
+    Parameters
+    ----------
+    opx, opy : Op1D
+        Operators along x and y.
+    shift : float
+        The constant diagonal shift (1/length^2); 0 for the Poisson equation
+        (whose singular all-Neumann or periodic form is made unique by
+        replacing the last equation with ``x_last = 0``).
+
+    See Also
+    --------
+    nhswim.cfd.make_solver : Builds it for ``method="splu"``.
+    nhswim.cfd.SeparableSolver : The fast default.
+    nhswim.cfd.SpsolveSolver : The same matrix, refactorised every call.
+    nhswim.cfd.PressureSolver : The interface.
+
+    Examples
+    --------
+    ``cos(pi x) cos(pi y)`` sampled at the cell centres of 16 x 16 uniform
+    cells of the unit square is an eigenvector of the Neumann operator,
+    ``D_x (+) D_y`` times it is ``2 lam`` times it with ``lam = -(4/h^2)
+    sin^2(pi h/2) = -9.837936`` (``h = 1/16``), so the Helmholtz problem with
+    the shift ``-100`` and the right-hand side ``(2 lam - 100) p`` has the
+    solution ``p`` to round-off:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> x, y = np.meshgrid(ax.centres, ax.centres, indexing="ij")
+    >>> p = np.cos(np.pi * x) * np.cos(np.pi * y)
+    >>> lam = -(4 * 16**2) * np.sin(np.pi / 32) ** 2
+    >>> round(float(lam), 6)
+    -9.837936
+    >>> from nhswim.cfd import SparseLUSolver
+    >>> solver = SparseLUSolver(op, op, shift=-100.0)
+    >>> solver.name, solver.shape
+    ('splu', (16, 16))
+    >>> float(np.abs(solver.solve((2 * lam - 100.0) * p) - p).max()) < 1e-12
+    True
+    """
+
+    name = "splu"
+
+    def _build(self, shift: float) -> None:
+        super()._build(shift)
+        self._lu = spla.splu(self.matrix)
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """Solve with the stored factors."""
+        return self._lu.solve(self._rhs(rhs)).reshape(self.shape)
+
+    def describe(self) -> str:
+        """Human-readable account of the method."""
+        return "sparse LU (SuperLU), factorised once"
+
+
+class SpsolveSolver(_SparseBase):
+    """The straightforward baseline: :func:`scipy.sparse.linalg.spsolve` on every call.
+
+    Parameters
+    ----------
+    opx, opy : Op1D
+        Operators along x and y.
+    shift : float
+        The constant diagonal shift (1/length^2); 0 for the Poisson equation.
+
+    See Also
+    --------
+    nhswim.cfd.make_solver : Builds it for ``method="spsolve"``.
+    nhswim.cfd.SparseLUSolver : The same matrix, factorised once.
+    nhswim.cfd.bench_step : Compares the solver's step with this baseline.
+
+    Examples
+    --------
+    ``cos(pi x) cos(pi y)`` sampled at the cell centres of 16 x 16 uniform
+    cells of the unit square is an eigenvector of the Neumann operator,
+    ``D_x (+) D_y`` times it is ``2 lam`` times it with ``lam = -(4/h^2)
+    sin^2(pi h/2) = -9.837936`` (``h = 1/16``), so the Helmholtz problem with
+    the shift ``-100`` and the right-hand side ``(2 lam - 100) p`` has the
+    solution ``p`` to round-off:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> x, y = np.meshgrid(ax.centres, ax.centres, indexing="ij")
+    >>> p = np.cos(np.pi * x) * np.cos(np.pi * y)
+    >>> lam = -(4 * 16**2) * np.sin(np.pi / 32) ** 2
+    >>> round(float(lam), 6)
+    -9.837936
+    >>> from nhswim.cfd import SpsolveSolver
+    >>> solver = SpsolveSolver(op, op, shift=-100.0)
+    >>> solver.name
+    'spsolve'
+    >>> float(np.abs(solver.solve((2 * lam - 100.0) * p) - p).max()) < 1e-12
+    True
+    """
+
+    name = "spsolve"
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """Factorise and solve from scratch."""
+        return spla.spsolve(self.matrix, self._rhs(rhs)).reshape(self.shape)
+
+    def describe(self) -> str:
+        """Human-readable account of the method."""
+        return "scipy.sparse.linalg.spsolve on every solve (baseline)"
+
+
+def make_solver(opx: Op1D, opy: Op1D, shift: float = 0.0, method: str = "auto"):
+    """Build the elliptic solver for ``D_x (+) D_y + shift``.
+
+    Parameters
+    ----------
+    opx, opy : Op1D
+        1-D operators along x and y.
+    shift : float
+        Constant diagonal shift (1/length^2).
+    method : str
+        ``"auto"`` (fast transform where a direction allows it, else fast
+        diagonalisation), ``"eig"`` (always dense eigenvectors), ``"splu"`` or
+        ``"spsolve"``.
+
+    Returns
+    -------
+    PressureSolver
+        A :class:`~nhswim.cfd.SeparableSolver` for ``"auto"`` and ``"eig"``,
+        a :class:`~nhswim.cfd.SparseLUSolver` or a
+        :class:`~nhswim.cfd.SpsolveSolver`.
+
+    Raises
+    ------
+    ValueError
+        If ``method`` is not one of the four names.
+
+    See Also
+    --------
+    nhswim.cfd.PressureSolver : The interface of what is returned.
+    nhswim.cfd.centre_operator : The operators of the pressure.
+    nhswim.cfd.face_operator : The operators of the normal velocity.
+    nhswim.cfd.Solver : Builds its Poisson and Helmholtz solvers here.
+
+    Examples
+    --------
+    The manufactured solution ``p = cos(pi x) cos(pi y)`` of ``lap p = -2
+    pi^2 p`` with Neumann walls on 16 x 16 cells of the unit square.  The
+    sampled ``p`` is an eigenvector of the discrete operator, so the
+    discrete solution is ``p`` times ``r = (pi h/2)^2 / sin^2(pi h/2)`` and
+    its largest error is ``(r - 1) cos^2(pi/32) = 0.003188`` (second order,
+    ``pi^2 h^2/12`` relative):
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> ax = uniform_axis(16, 0.0, 1.0)
+    >>> op = centre_operator(ax, "neumann", "neumann")
+    >>> x, y = np.meshgrid(ax.centres, ax.centres, indexing="ij")
+    >>> p = np.cos(np.pi * x) * np.cos(np.pi * y)
+    >>> from nhswim.cfd import make_solver
+    >>> solver = make_solver(op, op)
+    >>> q = solver.solve(-2 * np.pi**2 * p)
+    >>> q -= q.mean()  # the free constant of the Neumann problem
+    >>> solver.name, round(float(np.abs(q - p).max()), 6)
+    ('dct2', 0.003188)
+    >>> th = np.pi / 32
+    >>> round(float(((th / np.sin(th)) ** 2 - 1) * np.cos(th) ** 2), 6)
+    0.003188
+    """
+    if method not in SOLVER_METHODS:
+        raise ValueError(f"pressure_solver = {method!r} is not one of {SOLVER_METHODS}")
+    if method == "splu":
+        return SparseLUSolver(opx, opy, shift)
+    if method == "spsolve":
+        return SpsolveSolver(opx, opy, shift)
+    return SeparableSolver(opx, opy, shift, force_eig=(method == "eig"))

@@ -1,0 +1,656 @@
+"""Flow with immersed rigid bodies, and the coupling of free bodies to it.
+
+:class:`ImmersedFlow` joins a :class:`~nhswim.cfd.flow.solver.Solver`, its
+:class:`~nhswim.cfd.immersed.ibm.ImmersedBoundary` and the bodies: each step moves
+the bodies (outside the flow step), forces the flow towards them, and
+records the fluid load on every body.
+
+The load on a body is the force that the fluid around it exerts on the region
+it covers (per unit density and depth): minus the forcing, plus the rate of
+change of the momentum of the fluid inside that region,
+
+.. math::
+
+    F = \\frac{1}{\\Delta t}\\Bigl(\\sum \\chi^{n+1} u^{n+1}\\,dV
+        - \\sum \\chi^n u^n\\,dV\\Bigr) - \\sum f\\,dV,
+
+the interior momentum taken from the velocity fields themselves (Kempe &
+Fröhlich 2012, their "direct" evaluation) rather than from the rigid-body
+acceleration, ``sum chi a_b dV`` (Uhlmann 2005,
+:meth:`~nhswim.cfd.immersed.ibm.ImmersedBoundary.load`).  The two agree once the
+interior moves rigidly, but only the first contains the pressure of the
+step itself: the projection after the forcing leaves the interior slightly
+non-rigid (by ``dt grad phi``), and the rigid form sees that pressure only a
+step later.  With the field form the body and the fluid outside it exchange
+momentum exactly, and free bodies stay stable for much lighter bodies (the
+``interior`` option keeps the rigid form for comparison).
+
+Free bodies (:class:`~nhswim.cfd.immersed.motion.FreeMotion`) are advanced by a
+coupling scheme:
+
+:class:`ExplicitCoupling`
+    The paper's weak coupling: the accelerations over step ``n -> n+1`` come
+    from the load of step ``n`` (explicit Euler in the velocity), one flow
+    step per step.  Unstable for bodies light against the fluid they move.
+    With an ``added_mass`` estimate ``M_a`` it becomes an added-mass
+    corrected explicit scheme, ``(m + M_a) a_{n+1} = F_n + F_ext + M_a a_n``:
+    the same fixed point, still one flow step per step, stable for much
+    lighter bodies (the idea of the added-mass partitioned schemes of Banks,
+    Henshaw & Schwendeman and of the fictitious added mass of Lacis, Taira &
+    Bagheri, in their simplest diagonal form).
+:class:`SubIterations`
+    Strong coupling: the step is repeated with the accelerations corrected by
+    the load it produced, ``a_{k+1} = a_k + w_k r_k`` on the residual
+    ``r_k = M^-1 (F(a_k) + F_ext) - a_k``, with Aitken's dynamic relaxation
+    ``w_{k+1} = -w_k r_k.(r_{k+1} - r_k)/|r_{k+1} - r_k|^2`` (Kuttler & Wall
+    2008), until ``|r| dt`` is below ``tol`` (velocity units).  The first
+    guess is the last accepted acceleration and the first factor the last
+    accepted one, so a smooth run needs about two flow steps per step.
+
+References
+----------
+Kempe, T. & Fröhlich, J. (2012) An improved immersed boundary method with
+direct forcing for the simulation of particle laden flows. J. Comput. Phys.
+231, 3663-3684.  Uhlmann, M. (2005) J. Comput. Phys. 209, 448-476.
+Küttler, U. & Wall, W. A. (2008) Comput. Mech. 43, 61-72.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from nhswim.cfd.errors import CFDError
+from nhswim.cfd.flow.solver import FlowState, Solver
+from nhswim.cfd.immersed.ibm import BodyLoad, ImmersedBoundary
+from nhswim.cfd.immersed.motion import FreeMotion
+from nhswim.cfd.immersed.shapes import Body
+
+__all__ = [
+    "ImmersedFlow",
+    "ExplicitCoupling",
+    "SubIterations",
+    "CouplingError",
+    "COUPLINGS",
+    "INTERIOR",
+    "make_coupling",
+    "aitken_iterate",
+]
+
+#: Ways of taking the momentum of the fluid inside a body in its load.
+INTERIOR = ("fields", "rigid")
+
+
+class CouplingError(CFDError):
+    """The strong coupling of a free body did not converge within its iterations.
+
+    See Also
+    --------
+    nhswim.cfd.SubIterations : The scheme that raises it.
+    nhswim.cfd.CFDError : Its base class.
+
+    Examples
+    --------
+    Two sub-iterations cannot reach a tolerance of 1e-14; the step is
+    refused and the state left as it was:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Circle, FreeMotion, Grid,
+    ...                         ImmersedFlow, Solver, uniform_axis)
+    >>> def free_cylinder(coupling, mass):
+    ...     grid = Grid(uniform_axis(16, -2.0, 2.0), uniform_axis(16, -2.0, 2.0))
+    ...     solver = Solver(grid, BoundaryConditions("wall", "wall", "wall", "wall"),
+    ...                     nu=0.05, dt=0.02)
+    ...     s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
+    ...     body = FreeMotion(mass=mass, free=("x",), external_force=(1.0, 0.0))
+    ...     flow = ImmersedFlow(solver, [Body(Circle(0.5), body, name="cyl")],
+    ...                         coupling=coupling)
+    ...     return flow, body, s
+    >>> from nhswim.cfd import CFDError, CouplingError, SubIterations
+    >>> flow, body, s = free_cylinder(SubIterations(tol=1e-14, max_iter=2), mass=1.0)
+    >>> try:
+    ...     flow.step(s)
+    ... except CouplingError as exc:
+    ...     print(str(exc).split(" at ")[0], isinstance(exc, CFDError))
+    sub-iterations did not converge in 2 iterations True
+    >>> s.t, body.t, body.q.tolist()
+    (0.0, 0.0, [0.0, 0.0, 0.0])
+    """
+
+
+def _added_mass(value) -> tuple[float, float, float] | None:
+    if value is None:
+        return None
+    try:
+        arr = np.broadcast_to(np.asarray(value, dtype=float), (3,))
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"added_mass = {value!r} must be a number or three numbers "
+            f"(m_x, m_y, J), each in [0, inf)"
+        ) from None
+    if not np.all(np.isfinite(arr) & (arr >= 0)):
+        raise ValueError(f"added_mass = {value!r} is not in the allowed range [0, inf)")
+    return tuple(float(v) for v in arr)
+
+
+@dataclasses.dataclass(frozen=True)
+class ExplicitCoupling:
+    """Weak (explicit Euler) coupling: accelerations from the previous step's load.
+
+    Parameters
+    ----------
+    added_mass : float or triple of float, optional
+        Estimate ``(m_x, m_y, J)`` of the added mass and added moment of
+        inertia about the pivot (per unit density and depth, ``L^2`` and
+        ``L^4``), the same for every free body; a single number is used for
+        all three.  None (default) is the paper's plain scheme.  With it the
+        update is ``(m + M_a) a_{n+1} = F_n + F_ext + M_a a_n``.
+
+    See Also
+    --------
+    nhswim.cfd.SubIterations : The strong coupling.
+    nhswim.cfd.make_coupling : A scheme from its name or JSON form.
+    nhswim.cfd.FreeMotion : The bodies it moves.
+
+    Examples
+    --------
+    A cylinder of mass 0.2 (per unit density and depth) pushed by a force 1
+    in fluid at rest: over the first step the fluid load of the step before
+    is zero, so the plain scheme accelerates it at ``F_ext / m = 5`` and
+    the added-mass corrected one with ``M_a = 2`` at ``F_ext / (m + M_a) =
+    1 / 2.2``:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Circle, FreeMotion, Grid,
+    ...                         ImmersedFlow, Solver, uniform_axis)
+    >>> def free_cylinder(coupling, mass):
+    ...     grid = Grid(uniform_axis(16, -2.0, 2.0), uniform_axis(16, -2.0, 2.0))
+    ...     solver = Solver(grid, BoundaryConditions("wall", "wall", "wall", "wall"),
+    ...                     nu=0.05, dt=0.02)
+    ...     s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
+    ...     body = FreeMotion(mass=mass, free=("x",), external_force=(1.0, 0.0))
+    ...     flow = ImmersedFlow(solver, [Body(Circle(0.5), body, name="cyl")],
+    ...                         coupling=coupling)
+    ...     return flow, body, s
+    >>> from nhswim.cfd import ExplicitCoupling
+    >>> for scheme in (ExplicitCoupling(), ExplicitCoupling(added_mass=2.0)):
+    ...     flow, body, s = free_cylinder(scheme, mass=0.2)
+    ...     s = flow.step(s)
+    ...     print(round(float(body.qddot[0]), 6), flow.iterations)
+    5.0 1
+    0.454545 1
+    >>> ExplicitCoupling(added_mass=2.0).to_dict()
+    {'coupling': 'explicit', 'added_mass': [2.0, 2.0, 2.0]}
+    """
+
+    added_mass: tuple[float, float, float] | None = None
+    name = "explicit"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "added_mass", _added_mass(self.added_mass))
+
+    def to_dict(self) -> dict:
+        """JSON form."""
+        d = {"coupling": self.name}
+        if self.added_mass is not None:
+            d["added_mass"] = list(self.added_mass)
+        return d
+
+
+@dataclasses.dataclass(frozen=True)
+class SubIterations:
+    """Strong coupling by sub-iterations with Aitken relaxation.
+
+    Parameters
+    ----------
+    tol : float
+        Convergence threshold on ``max |r| dt`` (velocity units), ``> 0``.
+    max_iter : int
+        Iterations per step before :class:`CouplingError`, in ``[2, 200]``.
+    relaxation : float
+        First relaxation factor ``w_0`` of the first step, in ``(0, 1]``;
+        later steps start from the last factor of the step before.
+
+    See Also
+    --------
+    nhswim.cfd.ExplicitCoupling : The weak coupling.
+    nhswim.cfd.CouplingError : Raised when a step does not converge.
+    nhswim.cfd.make_coupling : A scheme from its name or JSON form.
+
+    Examples
+    --------
+    A free cylinder of mass 0.2 pushed by a force 1 in fluid at rest: each
+    accepted step satisfies its equation of motion ``m a = F + F_ext`` with
+    the fluid load ``F`` of that same step (to ``m tol / dt``), after a few
+    flow steps per step:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Circle, FreeMotion, Grid,
+    ...                         ImmersedFlow, Solver, uniform_axis)
+    >>> def free_cylinder(coupling, mass):
+    ...     grid = Grid(uniform_axis(16, -2.0, 2.0), uniform_axis(16, -2.0, 2.0))
+    ...     solver = Solver(grid, BoundaryConditions("wall", "wall", "wall", "wall"),
+    ...                     nu=0.05, dt=0.02)
+    ...     s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
+    ...     body = FreeMotion(mass=mass, free=("x",), external_force=(1.0, 0.0))
+    ...     flow = ImmersedFlow(solver, [Body(Circle(0.5), body, name="cyl")],
+    ...                         coupling=coupling)
+    ...     return flow, body, s
+    >>> from nhswim.cfd import SubIterations
+    >>> flow, body, s = free_cylinder(SubIterations(tol=1e-10), mass=0.2)
+    >>> iterations = []
+    >>> for _ in range(3):
+    ...     s = flow.step(s)
+    ...     iterations.append(flow.iterations)
+    >>> residual = 0.2 * body.qddot[0] - (body.fluid[0] + 1.0)
+    >>> bool(abs(residual) < 0.2 * 1e-10 / 0.02), all(2 <= k <= 6 for k in iterations)
+    (True, True)
+    >>> bool(0 < body.qddot[0] < 1.0 / 0.2)  # the fluid's added mass slows it
+    True
+    >>> SubIterations().to_dict()
+    {'coupling': 'subiterations', 'tol': 1e-09, 'max_iter': 50, 'relaxation': 0.5}
+    """
+
+    tol: float = 1e-9
+    max_iter: int = 50
+    relaxation: float = 0.5
+    name = "subiterations"
+
+    def __post_init__(self) -> None:
+        if not (self.tol > 0 and math.isfinite(self.tol)):
+            raise ValueError(f"tol = {self.tol!r} is not in the allowed range (0, inf)")
+        if not (isinstance(self.max_iter, int) and 2 <= self.max_iter <= 200):
+            raise ValueError(f"max_iter = {self.max_iter!r} is not an integer in [2, 200]")
+        if not 0 < self.relaxation <= 1:
+            raise ValueError(f"relaxation = {self.relaxation!r} is not in the allowed range (0, 1]")
+
+    def to_dict(self) -> dict:
+        """JSON form."""
+        return {
+            "coupling": self.name,
+            "tol": self.tol,
+            "max_iter": self.max_iter,
+            "relaxation": self.relaxation,
+        }
+
+
+COUPLINGS = ("explicit", "subiterations")
+
+
+def aitken_iterate(
+    trial, a0: np.ndarray, w0: float, dt: float, options: SubIterations, t_new: float
+):
+    """Fixed-point iteration on accelerations with Aitken's dynamic relaxation.
+
+    Parameters
+    ----------
+    trial : callable
+        ``trial(a) -> (r, payload)``: the residual ``r = M^-1 F(a) - a`` of the
+        trial accelerations ``a`` and whatever the caller keeps of that trial
+        (e.g. the flow state it produced).
+    a0 : ndarray
+        First guess.
+    w0 : float
+        First relaxation factor.
+    dt : float
+        Step size: convergence is ``max |r| dt <= options.tol`` (velocity units).
+    options : SubIterations
+        Tolerance and iteration limit.
+    t_new : float
+        Time at the end of the step (for messages).
+
+    Returns
+    -------
+    a, w, iterations, payload
+        The converged accelerations, the last relaxation factor (clamped to
+        ``1e-3 <= |w| <= 2``), the number of trials and the last trial's payload.
+
+    Raises
+    ------
+    CouplingError
+        On a non-finite residual or no convergence within ``options.max_iter``.
+    """
+    a, w, r_old = np.asarray(a0, float), float(w0), None
+    r = np.zeros_like(a)
+    for it in range(1, options.max_iter + 1):
+        r, payload = trial(a)
+        if not np.all(np.isfinite(r)):
+            raise CouplingError(f"sub-iterations: non-finite residual at t = {t_new:.6g}")
+        if float(np.max(np.abs(r))) * dt <= options.tol:
+            return a, w, it, payload
+        if r_old is not None:
+            dr = r - r_old
+            den = float(dr @ dr)
+            if den > 0:
+                w = -w * float(r_old @ dr) / den
+                w = math.copysign(min(max(abs(w), 1e-3), 2.0), w)
+        a = a + w * r
+        r_old = r
+    raise CouplingError(
+        f"sub-iterations did not converge in {options.max_iter} iterations at t = {t_new:.6g} "
+        f"(|r| dt = {float(np.max(np.abs(r))) * dt:.3g} > tol = {options.tol:g})"
+    )
+
+
+def make_coupling(spec: dict | str | None):
+    """Coupling scheme from a name, a dict written by ``to_dict``, or a scheme.
+
+    Parameters
+    ----------
+    spec : dict, str, ExplicitCoupling, SubIterations or None
+        ``"explicit"`` or None (the paper's scheme), ``"subiterations"``, a
+        dict ``{"coupling": name, ...options}``, or a scheme (returned as is).
+
+    Returns
+    -------
+    ExplicitCoupling or SubIterations
+        The scheme.
+
+    Raises
+    ------
+    ValueError
+        If the name or an option is not valid.
+
+    See Also
+    --------
+    nhswim.cfd.ExplicitCoupling, nhswim.cfd.SubIterations : The schemes.
+    nhswim.cfd.coupling_config : The validated JSON form of a case.
+
+    Examples
+    --------
+    >>> from nhswim.cfd import make_coupling
+    >>> make_coupling(None)
+    ExplicitCoupling(added_mass=None)
+    >>> c = make_coupling({"coupling": "subiterations", "tol": 1e-8})
+    >>> c.tol, c.max_iter, make_coupling(c.to_dict()) == c
+    (1e-08, 50, True)
+    >>> make_coupling({"coupling": "explicit", "added_mass": 0.8}).added_mass
+    (0.8, 0.8, 0.8)
+    >>> make_coupling("implicit")
+    Traceback (most recent call last):
+    ...
+    ValueError: coupling = 'implicit' is not one of ('explicit', 'subiterations')
+    """
+    if isinstance(spec, ExplicitCoupling | SubIterations):
+        return spec
+    if spec is None or spec == "explicit":
+        return ExplicitCoupling()
+    if spec == "subiterations":
+        return SubIterations()
+    if isinstance(spec, dict):
+        d = dict(spec)
+        kind = d.pop("coupling", None)
+        try:
+            if kind == "explicit":
+                return ExplicitCoupling(**d)
+            if kind == "subiterations":
+                return SubIterations(**d)
+        except TypeError as e:
+            raise ValueError(f"coupling = {spec!r}: {e}") from None
+    raise ValueError(f"coupling = {spec!r} is not one of {COUPLINGS}")
+
+
+class ImmersedFlow:
+    """A flow solver with immersed rigid bodies.
+
+    Parameters
+    ----------
+    solver : Solver
+        The flow solver; its body-force hook is taken over (it must be unset).
+    bodies : sequence of Body
+        The bodies (prescribed or free motions).
+    coupling : ExplicitCoupling, SubIterations, str or dict, optional
+        Scheme for free bodies (default explicit, as in the paper).
+    width : float
+        Smoothing half-width of the fractions, in cells.
+    interior : str
+        Momentum of the fluid inside a body in its load: ``"fields"``
+        (default, from the velocity fields) or ``"rigid"`` (from the rigid
+        acceleration, Uhlmann 2005); see the module notes.
+
+    Attributes
+    ----------
+    ib : ImmersedBoundary
+        The forcing.
+    loads : dict
+        :class:`~nhswim.cfd.immersed.ibm.BodyLoad` of each body in the last step, by
+        name, moments about each body's pivot.
+    iterations : int
+        Flow steps taken by the last step (1 unless sub-iterating).
+
+    See Also
+    --------
+    nhswim.cfd.ImmersedBoundary : The forcing it installs in the solver.
+    nhswim.cfd.Body : The bodies.
+    nhswim.cfd.ExplicitCoupling, nhswim.cfd.SubIterations : Schemes for free bodies.
+    nhswim.cfd.ControlVolume : The same loads from a momentum balance.
+    nhswim.cfd.ImmersedCase : The case-file form of a flow with bodies.
+
+    Examples
+    --------
+    A fixed cylinder of diameter 1 in a unit stream on a 24 x 16 grid,
+    advanced to ``t = 0.05`` with steps of at most 0.02 (the last one
+    shortened): the drag is positive and the lift zero by symmetry:
+
+    >>> from nhswim.cfd import (Body, BoundaryConditions, Circle, Grid, ImmersedFlow,
+    ...                         Solver, uniform_axis)
+    >>> grid = Grid(uniform_axis(24, -3.0, 3.0), uniform_axis(16, -2.0, 2.0))
+    >>> solver = Solver(grid, BoundaryConditions(), nu=0.05, inflow=1.0, dt=0.02)
+    >>> s = solver.state_from_functions(lambda x, y: 1.0 + 0 * x, lambda x, y: 0 * x)
+    >>> flow = ImmersedFlow(solver, [Body(Circle(0.5), name="cyl")])
+    >>> s = flow.advance(s, 0.05)
+    >>> round(s.t, 12), s.step, flow.iterations
+    (0.05, 3, 1)
+    >>> load = flow.loads["cyl"]
+    >>> bool(load.fx > 0), bool(abs(load.fy) < 1e-9), round(load.t, 12)
+    (True, True, 0.05)
+
+    A body towed at speed 1 and spinning at 2 rad per unit time moves no
+    point of its box ``[-0.5, 0.5]^2`` faster than ``1 + 2 sqrt(0.5)``:
+
+    >>> import math
+    >>> from nhswim.cfd import PrescribedMotion
+    >>> solver = Solver(grid, BoundaryConditions(), nu=0.05, inflow=1.0, dt=0.02)
+    >>> towed = PrescribedMotion(x=lambda t: t, theta=lambda t: 2.0 * t)
+    >>> flow = ImmersedFlow(solver, [Body(Circle(0.5), towed, name="cyl")])
+    >>> round(flow.body_speed(0.0), 6), round(1 + 2 * math.sqrt(0.5), 6)
+    (2.414214, 2.414214)
+    """
+
+    def __init__(
+        self, solver: Solver, bodies, *, coupling=None, width: float = 1.0, interior: str = "fields"
+    ) -> None:
+        if solver.body_force is not None:
+            raise ValueError("solver already has a body_force hook; pass a solver without one")
+        if interior not in INTERIOR:
+            raise ValueError(f"interior = {interior!r} is not one of {INTERIOR}")
+        self.coupling = make_coupling(coupling)
+        self.solver = solver
+        self.bodies: list[Body] = list(bodies)
+        self.ib = ImmersedBoundary(solver.grid, self.bodies, width=width)
+        solver.body_force = self.ib
+        self.interior = interior
+        self.loads: dict[str, BodyLoad] = {}
+        self.iterations = 0
+        self._free = [b for b in self.bodies if isinstance(b.motion, FreeMotion)]
+
+    # ---- time step ------------------------------------------------------------
+    def body_speed(self, t: float) -> float:
+        """Largest rigid-body speed over the bodies' boxes at ``t``."""
+        vmax = 0.0
+        for b in self.bodies:
+            k = b.motion.kinematics(t)
+            x0, x1, y0, y1 = b.grid_bounds(t)
+            r = max(math.hypot(px - k.x, py - k.y) for px in (x0, x1) for py in (y0, y1))
+            vmax = max(vmax, math.hypot(k.u, k.v) + abs(k.omega) * r)
+        return vmax
+
+    def choose_dt(self, s: FlowState, dt_cap: float | None = None) -> float:
+        """The solver's step, limited so that no body crosses more than ``cfl`` cells.
+
+        ``dt_cap`` is a further upper bound (e.g. a fraction of a stroke period);
+        like the solver's own choice the result is rounded down to ``2^(k/4)``.
+        """
+        sv = self.solver
+        if sv.fixed_dt is not None:
+            return float(sv.fixed_dt)
+        vb = self.body_speed(s.t)
+        c1, _ = sv.courant(s, 1.0)
+        dx = sv.grid.min_spacing
+        rate = max(c1, vb / dx)
+        if not math.isfinite(rate):
+            return sv.choose_dt(s)  # raises CFDBlowUp with the location
+        dt = sv.cfl / rate if rate > 0 else math.inf
+        if sv.fourier is not None:
+            dt = min(dt, sv.fourier / (sv.nu * sv._visc_rate))
+        if sv.dt_max is not None:
+            dt = min(dt, sv.dt_max)
+        if dt_cap is not None:
+            dt = min(dt, float(dt_cap))
+        if not math.isfinite(dt):
+            raise ValueError("no finite time step: flow and bodies at rest; set dt or dt_max")
+        return 2.0 ** (math.floor(4.0 * math.log2(dt)) / 4.0)
+
+    # ---- loads ----------------------------------------------------------------------
+    @staticmethod
+    def _momentum(patches, u, v, about) -> np.ndarray:
+        """``sum chi (u, v, (x - x_p) v - (y - y_p) u) dV`` of one body's patches."""
+        pu, pv = patches["u"], patches["v"]
+        mu = pu.chi * pu.vol * u[pu.i, pu.j]
+        mv = pv.chi * pv.vol * v[pv.i, pv.j]
+        return np.array(
+            [mu.sum(), mv.sum(), np.dot(pv.x - about[0], mv) - np.dot(pu.y - about[1], mu)]
+        )
+
+    def _load(self, body: Body, old, u_old, v_old, s: FlowState, dt: float) -> BodyLoad:
+        """Load on ``body`` over the step just taken from ``(u_old, v_old)`` to ``s``.
+
+        ``old`` holds the patches of every body at the start of the step.
+        """
+        if self.interior == "rigid":
+            return self.ib.load(body.name)
+        k = body.motion.kinematics(s.t)
+        about = (k.x, k.y)
+        new = self.ib.patches[body.name]
+        pu, pv = new["u"], new["v"]
+        fu, fv = pu.force * pu.vol, pv.force * pv.vol
+        forcing = np.array(
+            [fu.sum(), fv.sum(), np.dot(pv.x - about[0], fv) - np.dot(pu.y - about[1], fu)]
+        )
+        rate = (
+            self._momentum(new, s.u, s.v, about)
+            - self._momentum(old[body.name], u_old, v_old, about)
+        ) / dt
+        fx, fy, m = (float(c) for c in rate - forcing)
+        return BodyLoad(fx, fy, m, about, float(s.t))
+
+    def _old_patches(self, s: FlowState) -> dict:
+        """Forced faces of every body at ``s.t`` (the last step's when they are at ``s.t``)."""
+        if self.interior == "rigid":
+            return {}
+        if self.ib.t == s.t and all(b.name in self.ib.patches for b in self.bodies):
+            return self.ib.patches
+        return self.ib.fractions(s.t)
+
+    def _flow_step(self, s: FlowState, dt: float, old: dict | None = None) -> None:
+        """One flow step of ``s`` (in place; the solver replaces its arrays) and the loads."""
+        old = self._old_patches(s) if old is None else old
+        u_old, v_old = s.u, s.v
+        self.solver.step(s, dt)
+        self.loads = {b.name: self._load(b, old, u_old, v_old, s, dt) for b in self.bodies}
+
+    def _vector(self, body: Body) -> np.ndarray:
+        """Last load on ``body`` as ``(Fx, Fy, M about its pivot)``."""
+        return self.loads[body.name].vector
+
+    def step(self, s: FlowState, dt: float | None = None) -> FlowState:
+        """Advance the flow and the bodies by one step (in place).
+
+        Raises
+        ------
+        CouplingError
+            If sub-iterations do not converge (the state is then unchanged).
+        """
+        dt = self.choose_dt(s) if dt is None else float(dt)
+        if not (dt > 0 and math.isfinite(dt)):
+            raise ValueError(f"dt = {dt!r} is not in the allowed range (0, inf)")
+        t_new = s.t + dt
+        if not self._free:
+            self._flow_step(s, dt)
+            self.iterations = 1
+            return s
+        if isinstance(self.coupling, SubIterations):
+            w = self._subiterate(s, dt)
+            for b in self._free:
+                b.motion.commit(self._vector(b), relaxation=w)
+            return s
+        ma = self.coupling.added_mass
+        for b in self._free:
+            mo: FreeMotion = b.motion
+            k = mo.kinematics(s.t)
+            if ma is None:
+                acc = mo.accelerations(s.t, k, mo.fluid)
+            else:
+                extra = np.asarray(ma) * mo.qddot
+                acc = np.where(
+                    mo.free,
+                    (mo.fluid + mo.external(s.t, k) + extra) / (mo.masses + np.asarray(ma)),
+                    0.0,
+                )
+            mo.set_trial(t_new, dt, acc)
+        try:
+            self._flow_step(s, dt)
+        except Exception:
+            for b in self._free:
+                b.motion.discard()
+            raise
+        self.iterations = 1
+        for b in self._free:
+            b.motion.commit(self._vector(b))
+        return s
+
+    def _subiterate(self, s: FlowState, dt: float) -> float:
+        """Sub-iterate the step of ``s`` to convergence; returns the last relaxation factor."""
+        cp: SubIterations = self.coupling
+        t_new = s.t + dt
+        saved = dataclasses.replace(s)
+        a0 = np.concatenate([b.motion.qddot for b in self._free])  # predictor: last accepted
+        rel = [b.motion.relaxation for b in self._free]
+        w0 = cp.relaxation if any(v is None for v in rel) else float(rel[0])
+        old = self._old_patches(s)
+
+        def trial(a: np.ndarray):
+            st = dataclasses.replace(saved)
+            kins = [
+                b.motion.set_trial(t_new, dt, a[3 * j : 3 * j + 3])
+                for j, b in enumerate(self._free)
+            ]
+            self._flow_step(st, dt, old)
+            r = np.concatenate(
+                [
+                    b.motion.accelerations(t_new, kins[j], self._vector(b)) - a[3 * j : 3 * j + 3]
+                    for j, b in enumerate(self._free)
+                ]
+            )
+            return r, st
+
+        try:
+            _, w, self.iterations, accepted = aitken_iterate(trial, a0, w0, dt, cp, t_new)
+        except Exception:
+            for b in self._free:
+                b.motion.discard()
+            raise
+        for f in dataclasses.fields(FlowState):
+            setattr(s, f.name, getattr(accepted, f.name))
+        return w
+
+    def advance(self, s: FlowState, t_end: float, callback=None) -> FlowState:
+        """Step until ``t_end`` (the last step shortened to land on it).
+
+        ``callback(s)`` runs after every step.
+        """
+        while s.t < t_end - 1e-12 * max(1.0, abs(t_end)):
+            dt = min(self.choose_dt(s), t_end - s.t)
+            self.step(s, dt)
+            if callback is not None:
+                callback(s)
+        return s

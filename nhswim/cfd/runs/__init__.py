@@ -1,0 +1,9 @@
+"""Run control: the case registry, run folders, checkpoints, series and snapshots.
+
+- :mod:`~nhswim.cfd.runs.cases` -- the named flow cases and their
+  configurations;
+- :mod:`~nhswim.cfd.runs.run` -- running a case into a run folder, resuming
+  it from its newest valid checkpoint, and its status;
+- :mod:`~nhswim.cfd.runs.table` -- several slot-car cases, one folder each,
+  serially or on an executor.
+"""
