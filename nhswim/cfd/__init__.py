@@ -146,11 +146,12 @@ _EXPORTS: dict[str, str] = {
     "plot_fields": "nhswim.cfd.slotcar.plots",
     "plot_fin_aoa": "nhswim.cfd.slotcar.plots",
     "plot_transient": "nhswim.cfd.slotcar.plots",
+    # runs.registry
+    "BODY_CASES": "nhswim.cfd.runs.registry",
+    "CASES": "nhswim.cfd.runs.registry",
     # runs.cases
-    "BODY_CASES": "nhswim.cfd.runs.cases",
     "build_case": "nhswim.cfd.runs.cases",
     "case_config": "nhswim.cfd.runs.cases",
-    "CASES": "nhswim.cfd.runs.cases",
     # runs.run
     "read_series": "nhswim.cfd.runs.run",
     "resume": "nhswim.cfd.runs.run",

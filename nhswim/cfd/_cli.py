@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from nhswim.cfd.runs.registry import CASES, RANGES
+from nhswim.cfd.slotcar.cases import SLOTCAR_CASES
 from nhswim.cli._types import (
     MACHINE,
     Number,
@@ -297,9 +299,7 @@ _STEPS = Number(int, 1, cap=10**8, cost="about 0.2 s per step on a million cells
 
 def _case_range(key: str) -> Number:
     """The checked type of a body-case option, from the case's own ranges."""
-    from nhswim.cfd.runs.cases import _RANGES
-
-    lo, hi, open_lo = _RANGES[key]
+    lo, hi, open_lo = RANGES[key]
     return Number(float, lo, hi, lo_open=open_lo)
 
 
@@ -394,9 +394,6 @@ def register(subparsers) -> None:
     _json(p)
     add_allow_large(p)
     p.set_defaults(func=_verify)
-
-    from nhswim.cfd.runs.cases import CASES
-    from nhswim.cfd.slotcar.cases import SLOTCAR_CASES
 
     slotcar_names = (*SLOTCAR_CASES, "case1", "case2", "case3", "case4")
     p = sub.add_parser(

@@ -78,6 +78,8 @@ from nhswim.cfd.flow.grid import RESOLUTIONS, Grid, mapped_axis, slot_car_grid, 
 from nhswim.cfd.flow.solver import FlowState, Solver
 from nhswim.cfd.immersed.config import ImmersedCase, bodies_config, coupling_config, motion_config
 from nhswim.cfd.immersed.shapes import Circle, Plate
+from nhswim.cfd.runs.registry import BODY_CASES, CASES
+from nhswim.cfd.runs.registry import RANGES as _RANGES
 from nhswim.cfd.verification.cylinder import CYLINDER_RESOLUTIONS, cylinder_grid
 
 __all__ = [
@@ -101,9 +103,6 @@ RUN_ONLY_KEYS = frozenset(
     }
 )
 
-#: Cases whose bodies are derived from their options (on the cylinder domain).
-BODY_CASES = ("cylinder", "oscillating-cylinder", "pitching-plate")
-CASES = ("taylor-green", "taylor-green-box", "cavity", "channel", *BODY_CASES)
 
 _BODY_OPTIONS = {"bodies": None, "coupling": {"coupling": "explicit"}, "ib_width": 1.0}
 _DEFAULTS: dict[str, dict] = {
@@ -157,19 +156,6 @@ _DEFAULTS: dict[str, dict] = {
     },
 }
 _COMMON = {"cfl": 0.4, "dt": None, "fourier": 1.0, "cfl_max": 1.5, "pressure_solver": "auto"}
-#: Allowed ranges of the numeric options of the body cases: (low, high, low open).
-_RANGES = {
-    "inflow": (-10.0, 10.0, False),
-    "kick": (0.0, 2.0, False),
-    "kick_start": (0.0, 1e3, False),
-    "kick_time": (0.0, 50.0, True),
-    "kc": (0.0, 50.0, True),
-    "amplitude": (0.0, math.pi / 2, False),
-    "frequency": (0.0, 10.0, True),
-    "pivot": (0.0, 1.0, False),
-    "thickness": (0.0, 0.5, True),
-    "ib_width": (0.5, 4.0, False),
-}
 
 
 def _check_range(key: str, value) -> float:
