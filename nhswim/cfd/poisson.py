@@ -19,8 +19,12 @@ Every implementation follows the small :class:`PressureSolver` interface
   along it (:mod:`scipy.fft`), batched tridiagonal (Thomas) along the other;
 * both directions stretched: ``"eig"``, dense eigenvectors along the shorter
   direction (fast diagonalisation), Thomas along the other;
-* one direction periodic: ``"eig"`` along the periodic direction;
-* both directions periodic: ``"eig"`` along both (diagonal solve);
+* one direction periodic (uniform, FFT-friendly length): ``"fft"``, a real
+  FFT along the periodic direction, Thomas along the other (``"eig"``, dense
+  eigenvectors, where the length is not FFT-friendly);
+* both directions periodic: ``"fft"``, a 2-D real FFT and a diagonal solve
+  (``"eig"``, dense eigenvectors along both, where a length is not
+  FFT-friendly or with ``method="eig"``);
 * ``method="splu"``: sparse LU, factorised once;
 * ``method="spsolve"``: :func:`scipy.sparse.linalg.spsolve` on every call
   (the benchmark's baseline).
@@ -29,6 +33,13 @@ The singular all-Neumann (or periodic) Poisson problem is handled by
 removing the area-weighted mean of the right-hand side (the compatibility
 condition; it is round-off when the boundary fluxes balance) and pinning the
 constant mode, so the solution is unique and solves the original equations.
+On a doubly periodic uniform grid the FFT path drops the zero mode instead,
+which is the same projection (the cell areas are all equal) without a pass
+over the array.
+
+The eigenvalues of the uniform periodic second difference ``(f_{k-1} - 2 f_k
++ f_{k+1}) / h^2`` of ``n`` nodes are ``-(4/h^2) sin^2(pi k/n)`` for the
+Fourier mode ``exp(2 pi i k j/n)`` (:func:`periodic_eigenvalues`).
 """
 
 from __future__ import annotations
@@ -51,6 +62,7 @@ __all__ = [
     "SpsolveSolver",
     "assemble",
     "make_solver",
+    "periodic_eigenvalues",
     "SOLVER_METHODS",
 ]
 
@@ -68,7 +80,7 @@ class PressureSolver(Protocol):
     ----------
     name : str
         Short name of the method (``"dct2"``, ``"dst2"``, ``"dst1"``,
-        ``"eig"``, ``"splu"`` or ``"spsolve"``).
+        ``"fft"``, ``"eig"``, ``"splu"`` or ``"spsolve"``).
     shape : tuple of int
         Shape ``(nx, ny)`` of the unknowns and of the right-hand side.
 
@@ -132,6 +144,109 @@ def _fft_friendly(op: Op1D) -> bool:
     return _largest_prime_factor(n) <= 13
 
 
+def _periodic_fft(op: Op1D) -> bool:
+    """True when ``op`` is a uniform periodic operator that a real FFT diagonalises fast.
+
+    Uniform means constant coefficients ``lower = upper = c`` and ``diag =
+    -2 c`` and constant weights (to 1e-12 relative); the length must have
+    prime factors <= 13 (as for the DCTs, :func:`_fft_friendly`).
+    """
+    if not op.periodic or op.n < 2:
+        return False
+    c = float(op.upper[0])
+    tol = 1e-12 * abs(c)
+    uniform = (
+        c > 0.0
+        and np.all(np.abs(op.upper - c) <= tol)
+        and np.all(np.abs(op.lower - c) <= tol)
+        and np.all(np.abs(op.diag + 2.0 * c) <= 2.0 * tol)
+        and np.all(np.abs(op.weights - op.weights[0]) <= 1e-12 * abs(op.weights[0]))
+    )
+    return bool(uniform) and _fft_friendly(op)
+
+
+def periodic_eigenvalues(op: Op1D, half: bool = True) -> np.ndarray:
+    """Eigenvalues of a uniform periodic operator in the order of the FFT's modes (1/length^2).
+
+    Parameters
+    ----------
+    op : Op1D
+        A periodic operator with constant coefficients ``c = 1/h^2`` off the
+        diagonal and ``-2 c`` on it.
+    half : bool
+        The ``n // 2 + 1`` modes ``k = 0 .. n // 2`` of a real FFT
+        (:func:`scipy.fft.rfft`), else all ``n`` modes of a complex FFT
+        (:func:`scipy.fft.fft`, ``k = 0 .. n - 1``).
+
+    Returns
+    -------
+    ndarray
+        ``-4 c sin^2(pi k / n)`` (1/length^2); ``k = 0``, the constant, is
+        exactly zero.
+
+    Examples
+    --------
+    On 8 cells of ``[0, 2 pi]`` the mode ``k = 1`` (``cos x``, ``sin x``) has
+    the eigenvalue ``-(4/h^2) sin^2(h/2)``, ``h = pi/4``:
+
+    >>> import numpy as np
+    >>> from nhswim.cfd import centre_operator, uniform_axis
+    >>> from nhswim.cfd.poisson import periodic_eigenvalues
+    >>> op = centre_operator(uniform_axis(8, 0.0, 2 * np.pi, periodic=True), "periodic", "periodic")
+    >>> lam = periodic_eigenvalues(op)
+    >>> lam.size, float(lam[0]), round(float(lam[1]), 6)
+    (5, 0.0, -0.949641)
+    >>> round(float(-(4 / (np.pi / 4) ** 2) * np.sin(np.pi / 8) ** 2), 6)
+    -0.949641
+    """
+    n = op.n
+    k = np.arange(n // 2 + 1 if half else n, dtype=float)
+    lam = -4.0 * float(op.upper[0]) * np.sin(np.pi * k / n) ** 2
+    lam[0] = 0.0  # not -0.0
+    return lam
+
+
+def periodic_fft_solve(rhs: np.ndarray, inv_lam: np.ndarray, workers: int) -> np.ndarray:
+    """Doubly periodic diagonal solve: ``irfft2(rfft2(rhs) * inv_lam)`` (a new array).
+
+    Parameters
+    ----------
+    rhs : ndarray, shape (nx, ny)
+        Right-hand side (not modified).
+    inv_lam : ndarray, shape (nx, ny // 2 + 1)
+        Reciprocal eigenvalues of the 2-D operator (length^2) in the order of
+        the modes (complex FFT along x, real FFT along y); a zero drops a mode.
+    workers : int
+        Threads of :mod:`scipy.fft`.
+
+    Returns
+    -------
+    ndarray, shape (nx, ny)
+        The solution.  The transforms along x are done in place on the
+        intermediate complex array (``overwrite_x``), which is faster than
+        :func:`scipy.fft.irfft2` (that copies its input).
+    """
+    h = sfft.rfft(rhs, axis=1, workers=workers)
+    h = sfft.fft(h, axis=0, workers=workers, overwrite_x=True)
+    h *= inv_lam
+    h = sfft.ifft(h, axis=0, workers=workers, overwrite_x=True)
+    return sfft.irfft(h, n=rhs.shape[1], axis=1, workers=workers, overwrite_x=True)
+
+
+def periodic_inverse_eigenvalues(opx: Op1D, opy: Op1D, shift: float, pin: bool) -> np.ndarray:
+    """``1 / (lam_x + lam_y + shift)`` on the modes of :func:`periodic_fft_solve` (length^2).
+
+    With ``pin`` (the singular Poisson problem) the zero mode gets ``0``:
+    the solution has zero mean, and a right-hand side with a non-zero mean
+    is solved less its mean (the compatibility projection).
+    """
+    lam = periodic_eigenvalues(opx, half=False)[:, None] + periodic_eigenvalues(opy)[None, :]
+    lam = lam + shift
+    if pin:
+        lam[0, 0] = np.inf
+    return 1.0 / lam
+
+
 def _project(rhs: np.ndarray, wx: np.ndarray, wy: np.ndarray) -> np.ndarray:
     """Remove the weighted mean so that ``sum(wx wy rhs) = 0`` (compatibility)."""
     area = wx[:, None] * wy[None, :]
@@ -148,7 +263,8 @@ class SeparableSolver:
     shift : float
         The constant ``sigma`` (1/length^2); 0 for the Poisson equation.
     force_eig : bool
-        Use dense eigenvectors even where a fast transform applies.
+        Use dense eigenvectors even where a fast transform applies (also
+        along periodic directions, the solver's method before the FFT path).
 
     See Also
     --------
@@ -213,8 +329,11 @@ class SeparableSolver:
         ops = (opx, opy)
         per = [op.periodic for op in ops]
         fast = [None if force_eig or not _fft_friendly(op) else op.fast_kind for op in ops]
+        pfft = [per[a] and not force_eig and _periodic_fft(ops[a]) for a in (0, 1)]
         if per[0] and per[1]:
             self.k_axis, self.t_axis = 1, None
+            if not (pfft[0] and pfft[1]):
+                pfft = [False, False]  # dense eigenvectors along both
         elif per[0] or per[1]:
             self.k_axis = 0 if per[0] else 1
             self.t_axis = 1 - self.k_axis
@@ -227,7 +346,7 @@ class SeparableSolver:
             self.t_axis = 1 - self.k_axis
         self.singular = opx.singular and opy.singular
         self._wx, self._wy = opx.weights, opy.weights
-        self._kinds = [fast[a] if not per[a] else None for a in (0, 1)]
+        self._kinds = [("fft" if pfft[a] else None) if per[a] else fast[a] for a in (0, 1)]
         self._eig = {}
         for a in (0, 1):
             if a == self.k_axis or self.t_axis is None:
@@ -240,6 +359,8 @@ class SeparableSolver:
     @staticmethod
     def _decompose(op: Op1D, kind: str | None):
         """Eigenvalues and (for dense) eigenvectors of one operator."""
+        if kind == "fft":
+            return periodic_eigenvalues(op), None, None
         if kind is not None:
             return op.fast_eigenvalues(), None, None
         s = np.sqrt(op.weights)
@@ -260,6 +381,10 @@ class SeparableSolver:
             return
         self.shift = shift
         pin = self.singular and shift == 0.0
+        if self.t_axis is None and self.name == "fft":
+            self._inv_lam = periodic_inverse_eigenvalues(self.opx, self.opy, shift, pin)
+            self._pin = None
+            return
         if self.t_axis is None:
             lam = self._eig[0][0][:, None] + self._eig[1][0][None, :] + shift
             if pin:
@@ -293,6 +418,8 @@ class SeparableSolver:
     def _forward(self, a: np.ndarray, axis: int) -> np.ndarray:
         kind = self._kinds[axis]
         lam, q, s = self._eig[axis]
+        if kind == "fft":
+            return sfft.rfft(a, axis=-1, workers=_WORKERS)
         if q is None:
             typ = {"dct2": 2, "dst2": 2, "dst1": 1}[kind]
             f = sfft.dct if kind == "dct2" else sfft.dst
@@ -302,6 +429,9 @@ class SeparableSolver:
     def _inverse(self, a: np.ndarray, axis: int) -> np.ndarray:
         kind = self._kinds[axis]
         lam, q, s = self._eig[axis]
+        if kind == "fft":
+            n = self.shape[axis]
+            return sfft.irfft(a, n=n, axis=-1, workers=_WORKERS, overwrite_x=True)
         if q is None:
             typ = {"dct2": 2, "dst2": 2, "dst1": 1}[kind]
             f = sfft.idct if kind == "dct2" else sfft.idst
@@ -312,6 +442,8 @@ class SeparableSolver:
         """Solve ``(D_x (+) D_y + shift) x = rhs`` for ``x`` of shape ``shape``."""
         if rhs.shape != self.shape:
             raise ValueError(f"rhs shape {rhs.shape} does not match solver shape {self.shape}")
+        if self.t_axis is None and self.name == "fft":  # the zero mode is dropped: no projection
+            return periodic_fft_solve(rhs, self._inv_lam, _WORKERS)
         if self.singular and self.shift == 0.0:
             rhs = _project(rhs, self._wx, self._wy)
         if self.t_axis is None:
@@ -323,7 +455,7 @@ class SeparableSolver:
         work = rhs if self.k_axis == 1 else rhs.T
         d = self._forward(work, self.k_axis)  # a new array: rhs is not modified
         m, ibp, up = self._m, self._ibp, self._up
-        tmp = xp.empty(d.shape[1])
+        tmp = xp.empty(d.shape[1], dtype=d.dtype)  # complex after a real FFT
         n_t = d.shape[0]
         for j in range(1, n_t):  # forward elimination, one grid line at a time
             xp.multiply(m[j], d[j - 1], out=tmp)
@@ -341,9 +473,13 @@ class SeparableSolver:
     def describe(self) -> str:
         """Human-readable account of the method."""
         ax = "xy"
+        if self.t_axis is None and self.name == "fft":
+            return "real FFT along x and y (doubly periodic), diagonal solve"
         if self.t_axis is None:
             return "dense eigenvectors along x and y (doubly periodic), diagonal solve"
-        how = "dense eigenvectors" if self.name == "eig" else f"fast {self.name.upper()}"
+        how = {"eig": "dense eigenvectors", "fft": "real FFT"}.get(
+            self.name, f"fast {self.name.upper()}"
+        )
         return f"{how} along {ax[self.k_axis]}, batched Thomas along {ax[self.t_axis]}"
 
 
@@ -511,7 +647,8 @@ def make_solver(opx: Op1D, opy: Op1D, shift: float = 0.0, method: str = "auto"):
     shift : float
         Constant diagonal shift (1/length^2).
     method : str
-        ``"auto"`` (fast transform where a direction allows it, else fast
+        ``"auto"`` (fast transform where a direction allows it: DCT/DST on a
+        uniform wall direction, real FFT on a uniform periodic one; else fast
         diagonalisation), ``"eig"`` (always dense eigenvectors), ``"splu"`` or
         ``"spsolve"``.
 
