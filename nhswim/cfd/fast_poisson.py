@@ -24,9 +24,16 @@ changes:
   when the estimate says it is cheaper.  The count depends only on the
   operator and the shift, so a step is reproducible bit for bit.
 
+A uniform periodic direction is transformed by a real FFT (``"fft"``): the
+complex modes are swept by the same compiled Thomas kernel, as pairs of real
+columns.  A doubly periodic uniform problem is diagonal in the 2-D Fourier
+modes (:class:`FastPeriodicSolver`: a real FFT along y, an in-place complex
+FFT along x, one multiply, the inverse transforms).
+
 Every choice solves the same linear system; the results agree with those of
-:mod:`nhswim.cfd.poisson` to round-off.  Doubly periodic problems, and the
-``splu``/``spsolve`` methods, use :mod:`nhswim.cfd.poisson` unchanged.
+:mod:`nhswim.cfd.poisson` to round-off.  Doubly periodic problems that are not
+FFT-friendly (or with ``method="eig"``), and the ``splu``/``spsolve``
+methods, use :mod:`nhswim.cfd.poisson` unchanged.
 """
 
 from __future__ import annotations
@@ -40,10 +47,18 @@ import scipy.fft as sfft
 from nhswim.cfd import _kernels as K
 from nhswim.cfd.backend import get_threads
 from nhswim.cfd.operators import Op1D
-from nhswim.cfd.poisson import _fft_friendly, make_solver
+from nhswim.cfd.poisson import (
+    _fft_friendly,
+    _periodic_fft,
+    make_solver,
+    periodic_eigenvalues,
+    periodic_fft_solve,
+    periodic_inverse_eigenvalues,
+)
 
 __all__ = [
     "FastSeparableSolver",
+    "FastPeriodicSolver",
     "make_fast_solver",
     "COST_NS",
     "mirror_symmetric",
@@ -224,8 +239,9 @@ class FastSeparableSolver:
     Attributes
     ----------
     name : str
-        ``"dct2"``, ``"dst2"``, ``"dst1"``, ``"eig"`` or ``"eig-sym"`` (the
-        transform), with ``"jacobi"`` while the shift makes Jacobi the choice.
+        ``"dct2"``, ``"dst2"``, ``"dst1"``, ``"fft"`` (a uniform periodic
+        direction), ``"eig"`` or ``"eig-sym"`` (the transform), with
+        ``"jacobi"`` while the shift makes Jacobi the choice.
     costs : dict
         Estimated ns per unknown of each candidate (``"<kind>/<axis>"``, ``"jacobi"``).
     """
@@ -252,6 +268,8 @@ class FastSeparableSolver:
             if ops[1 - a].periodic:
                 continue  # the periodic direction must be the transformed one
             kind = None if force_eig or op.periodic else op.fast_kind
+            if op.periodic and not force_eig and _periodic_fft(op):
+                kind = "fft"  # a real FFT; its n // 2 + 1 complex modes are n + 2 reals
             if kind is not None:
                 slow = 1.0 if _fft_friendly(op) else COST_NS["fft_slow"]
                 cost = 2 * COST_NS["fft"] * math.log2(max(op.n, 2)) * slow
@@ -273,7 +291,10 @@ class FastSeparableSolver:
         self.kind = kind
         self.costs = {f"{k}/{'xy'[a]}": c for (k, a), c in cand.items()}
         op_k = ops[self.k_axis]
-        if kind in _FFT:
+        if kind == "fft":
+            self._tr = None
+            self._lam = periodic_eigenvalues(op_k)
+        elif kind in _FFT:
             self._tr = None
             self._lam = op_k.fast_eigenvalues()
         else:
@@ -348,6 +369,12 @@ class FastSeparableSolver:
             k0 = int(np.argmin(np.abs(lam)))
             ibp[-1, k0] = 1.0
             self._pin = k0
+        if self.kind == "fft":
+            # complex modes as (real, imaginary) column pairs: the same factors twice; the
+            # pinned mode is the constant (k = 0), whose imaginary part is zero
+            mm, ibp = np.repeat(mm, 2, axis=1), np.repeat(ibp, 2, axis=1)
+            if self._pin >= 0:
+                self._pin *= 2
         self._m, self._ibp = mm, ibp
         self._up = np.ascontiguousarray(up, dtype=float)
 
@@ -377,6 +404,12 @@ class FastSeparableSolver:
             rhs = self._compatible(rhs)
         work = rhs if self.k_axis == 1 else rhs.T
         n_t, n_k = work.shape
+        if self.kind == "fft":
+            d = np.ascontiguousarray(sfft.rfft(work, axis=-1, workers=get_threads()))
+            K.thomas(d.view(np.float64), self._m, self._ibp, self._up, self._pin)
+            x = sfft.irfft(d, n=n_k, axis=-1, workers=get_threads(), overwrite_x=True)
+            out[...] = x if self.k_axis == 1 else x.T
+            return out
         if self._tr is None:
             fwd, inv, typ = _FFT[self.kind]
             d = np.ascontiguousarray(
@@ -408,13 +441,79 @@ class FastSeparableSolver:
         ax = "xy"
         if self._jac is not None:
             return f"{self._jac} Jacobi sweeps (error below 2^-53 of the solution)"
-        how = {"eig": "dense eigenvectors", "eig-sym": "dense even/odd eigenvectors"}.get(
-            self.kind, f"fast {self.kind.upper()}"
-        )
+        how = {
+            "eig": "dense eigenvectors",
+            "eig-sym": "dense even/odd eigenvectors",
+            "fft": "real FFT",
+        }.get(self.kind, f"fast {self.kind.upper()}")
         return (
             f"{how} along {ax[self.k_axis]}, compiled batched Thomas along "
             f"{ax[self.t_axis]} (chosen by estimated cost)"
         )
+
+
+class FastPeriodicSolver:
+    """Doubly periodic uniform problem: 2-D real FFT, one multiply, inverse FFT.
+
+    Parameters
+    ----------
+    opx, opy : Op1D
+        Uniform periodic operators along x and y with FFT-friendly lengths
+        (:func:`nhswim.cfd.poisson._periodic_fft`).
+    shift : float
+        Diagonal shift ``sigma`` (1/length^2): 0 for Poisson (the zero mode,
+        the free constant, is dropped: the solution has zero mean),
+        ``-2/(nu dt)`` for the Crank-Nicolson Helmholtz problems.
+
+    Attributes
+    ----------
+    name : str
+        ``"fft"``.
+    shape : tuple of int
+        ``(opx.n, opy.n)``.
+
+    Notes
+    -----
+    The transforms run on :func:`nhswim.cfd.backend.get_threads` threads of
+    :mod:`scipy.fft`; the intermediate ``(nx, ny // 2 + 1)`` complex array is
+    transformed in place along x.  The result is that of
+    :class:`nhswim.cfd.poisson.SeparableSolver` to the last bit when the
+    thread counts agree (the same calls).
+    """
+
+    name = "fft"
+
+    def __init__(self, opx: Op1D, opy: Op1D, shift: float = 0.0) -> None:
+        if not (_periodic_fft(opx) and _periodic_fft(opy)):
+            raise ValueError("FastPeriodicSolver needs uniform periodic operators along x and y")
+        self.opx, self.opy = opx, opy
+        self.shape = (opx.n, opy.n)
+        self.singular = True
+        self.shift = None
+        self.set_shift(shift)
+
+    def set_shift(self, shift: float) -> None:
+        """New reciprocal eigenvalues for a new ``shift`` (1/length^2)."""
+        shift = float(shift)
+        if shift == self.shift:
+            return
+        self.shift = shift
+        self._inv_lam = periodic_inverse_eigenvalues(self.opx, self.opy, shift, shift == 0.0)
+
+    def solve(self, rhs: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Solve ``(D_x (+) D_y + shift) x = rhs``; into ``out`` when given (``rhs`` kept)."""
+        if rhs.shape != self.shape:
+            raise ValueError(f"rhs shape {rhs.shape} does not match solver shape {self.shape}")
+        apply_threads()
+        x = periodic_fft_solve(rhs, self._inv_lam, get_threads())
+        if out is None:
+            return x
+        out[...] = x
+        return out
+
+    def describe(self) -> str:
+        """Human-readable account of the method."""
+        return "real FFT along x and y (doubly periodic), diagonal solve"
 
 
 class _Wrapped:
@@ -442,8 +541,18 @@ def make_fast_solver(opx: Op1D, opy: Op1D, shift: float = 0.0, method: str = "au
     """Elliptic solver of the numba backend (see the module notes).
 
     ``method`` as in :func:`nhswim.cfd.poisson.make_solver`; ``"splu"``,
-    ``"spsolve"`` and doubly periodic problems get that module's solvers.
+    ``"spsolve"`` and doubly periodic problems that are not FFT-friendly (or
+    with ``method="eig"``) get that module's solvers; a doubly periodic
+    uniform problem with ``"auto"`` gets a :class:`FastPeriodicSolver`.
     """
+    if (
+        method == "auto"
+        and opx.periodic
+        and opy.periodic
+        and _periodic_fft(opx)
+        and _periodic_fft(opy)
+    ):
+        return FastPeriodicSolver(opx, opy, shift)
     if method in ("splu", "spsolve") or (opx.periodic and opy.periodic):
         return _Wrapped(make_solver(opx, opy, shift, method=method))
     if method not in ("auto", "eig"):
