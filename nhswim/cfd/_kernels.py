@@ -282,6 +282,45 @@ def thomas(d, m, ibp, up, pin):  # pragma: no cover - compiled
 
 
 @njit(parallel=True, **_JIT)
+def cyclic_thomas(d, m, ibp, up, z, g, fac):  # pragma: no cover - compiled
+    """Batched cyclic tridiagonal solve along the first axis of ``d`` (in place).
+
+    Sherman-Morrison on top of :func:`thomas`: ``m, ibp, up`` are the Thomas
+    factors of the tridiagonal part ``B`` (the corners folded into its first
+    and last diagonal entries), ``z = B^-1 u`` the correction vectors, and
+    per column ``g`` and ``fac`` such that the solution is ``y - fac (y_0 +
+    g y_{n-1}) z`` with ``y = B^-1 d``.  Columns are shared out between
+    threads in blocks, as in :func:`thomas`.
+    """
+    n_t, n_k = d.shape
+    block = 256
+    nb = (n_k + block - 1) // block
+    for b in prange(nb):
+        k0 = b * block
+        k1 = min(n_k, k0 + block)
+        w = k1 - k0
+        for j in range(1, n_t):
+            dj, dm, mj = d[j, k0:k1], d[j - 1, k0:k1], m[j, k0:k1]
+            for k in range(w):
+                dj[k] = dj[k] - mj[k] * dm[k]
+        dl, il = d[n_t - 1, k0:k1], ibp[n_t - 1, k0:k1]
+        for k in range(w):
+            dl[k] = dl[k] * il[k]
+        for j in range(n_t - 2, -1, -1):
+            uj = up[j]
+            dj, dp, ij = d[j, k0:k1], d[j + 1, k0:k1], ibp[j, k0:k1]
+            for k in range(w):
+                dj[k] = (dj[k] - dp[k] * uj) * ij[k]
+        s = np.empty(w)
+        for k in range(w):
+            s[k] = (d[0, k0 + k] + g[k0 + k] * d[n_t - 1, k0 + k]) * fac[k0 + k]
+        for j in range(n_t):
+            dj, zj = d[j, k0:k1], z[j, k0:k1]
+            for k in range(w):
+                dj[k] = dj[k] - s[k] * zj[k]
+
+
+@njit(parallel=True, **_JIT)
 def fold(x, m, odd_len, even, odd):  # pragma: no cover - compiled
     """Even and odd parts along the last axis: ``x_k +/- x_{n-1-k}``, ``k < m``.
 

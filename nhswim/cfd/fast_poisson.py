@@ -453,7 +453,7 @@ class FastSeparableSolver:
 
 
 class FastPeriodicSolver:
-    """Doubly periodic uniform problem: 2-D real FFT, one multiply, inverse FFT.
+    """Doubly periodic uniform problem: real FFT along y, cyclic Thomas (or FFT) along x.
 
     Parameters
     ----------
@@ -464,6 +464,13 @@ class FastPeriodicSolver:
         Diagonal shift ``sigma`` (1/length^2): 0 for Poisson (the zero mode,
         the free constant, is dropped: the solution has zero mean),
         ``-2/(nu dt)`` for the Crank-Nicolson Helmholtz problems.
+    along_x : str
+        ``"thomas"`` (the default): each of the ``ny // 2 + 1`` complex modes
+        of the real FFT along y is a cyclic tridiagonal system along x, solved
+        by the compiled Thomas sweeps with a Sherman-Morrison correction
+        (:func:`nhswim.cfd._kernels.cyclic_thomas`); ``"fft"``: an in-place
+        complex FFT along x and a diagonal solve, the method of
+        :class:`nhswim.cfd.poisson.SeparableSolver`.
 
     Attributes
     ----------
@@ -474,38 +481,102 @@ class FastPeriodicSolver:
 
     Notes
     -----
-    The transforms run on :func:`nhswim.cfd.backend.get_threads` threads of
-    :mod:`scipy.fft`; the intermediate ``(nx, ny // 2 + 1)`` complex array is
-    transformed in place along x.  The result is that of
-    :class:`nhswim.cfd.poisson.SeparableSolver` to the last bit when the
-    thread counts agree (the same calls).
+    The cyclic sweeps cost about a third of the two complex FFTs along x
+    they replace (the performance page has the measured step).  The
+    Sherman-Morrison form ``A = B + u v^T`` takes ``u = (gamma, 0, ..., 0,
+    alpha)``, ``v = (1, 0, ..., 0, beta/gamma)`` with ``gamma = -A_00``, so
+    ``B`` stays diagonally dominant.  The singular mode of the Poisson
+    problem (``k_y = 0``) is solved by a 1-D real FFT along x instead (its
+    cyclic system is singular), with its zero mode dropped.  A positive
+    shift (not used by the solver) takes ``along_x="fft"``.  The transforms
+    run on :func:`nhswim.cfd.backend.get_threads` threads of :mod:`scipy.fft`.
     """
 
     name = "fft"
 
-    def __init__(self, opx: Op1D, opy: Op1D, shift: float = 0.0) -> None:
+    def __init__(
+        self, opx: Op1D, opy: Op1D, shift: float = 0.0, *, along_x: str = "thomas"
+    ) -> None:
         if not (_periodic_fft(opx) and _periodic_fft(opy)):
             raise ValueError("FastPeriodicSolver needs uniform periodic operators along x and y")
+        if along_x not in ("thomas", "fft"):
+            raise ValueError(f"along_x = {along_x!r} is not one of ('thomas', 'fft')")
         self.opx, self.opy = opx, opy
         self.shape = (opx.n, opy.n)
         self.singular = True
+        self.along_x = along_x
         self.shift = None
         self.set_shift(shift)
 
     def set_shift(self, shift: float) -> None:
-        """New reciprocal eigenvalues for a new ``shift`` (1/length^2)."""
+        """New factors (or reciprocal eigenvalues) for a new ``shift`` (1/length^2)."""
         shift = float(shift)
         if shift == self.shift:
             return
         self.shift = shift
-        self._inv_lam = periodic_inverse_eigenvalues(self.opx, self.opy, shift, shift == 0.0)
+        pin = shift == 0.0
+        self._thomas = self.along_x == "thomas" and shift <= 0.0
+        if not self._thomas:
+            self._inv_lam = periodic_inverse_eigenvalues(self.opx, self.opy, shift, pin)
+            return
+        ox = self.opx
+        lo, di, up = ox.lower, ox.diag, ox.upper
+        beta, alpha = float(lo[0]), float(up[-1])  # the corners A[0, n-1] and A[n-1, 0]
+        lam = periodic_eigenvalues(self.opy) + shift
+        gamma = -(di[0] + lam)
+        bb = di[:, None] + lam[None, :]
+        bb[0] -= gamma
+        bb[-1] -= alpha * beta / gamma
+        n, nk = bb.shape
+        mm = np.zeros((n, nk))
+        ibp = np.empty((n, nk))
+        bp = bb[0]
+        ibp[0] = 1.0 / bp
+        for j in range(1, n):  # Thomas factors of B, vectorised over the modes
+            mm[j] = lo[j] / bp
+            bp = bb[j] - mm[j] * up[j - 1]
+            ibp[j] = 1.0 / bp
+        z = np.zeros((n, nk))  # z = B^-1 u
+        z[0] = gamma
+        z[-1] += alpha
+        for j in range(1, n):
+            z[j] -= mm[j] * z[j - 1]
+        z[-1] *= ibp[-1]
+        for j in range(n - 2, -1, -1):
+            z[j] = (z[j] - up[j] * z[j + 1]) * ibp[j]
+        g = beta / gamma
+        den = 1.0 + z[0] + g * z[-1]
+        if pin:
+            den[0] = np.inf  # the singular mode: solved by a 1-D FFT along x instead
+            inv = periodic_eigenvalues(ox)
+            inv[0] = np.inf
+            self._inv_lamx = 1.0 / inv
+        fac = 1.0 / den
+        rep = lambda a: np.ascontiguousarray(np.repeat(a, 2, axis=-1))  # noqa: E731
+        self._m, self._ibp, self._z = rep(mm), rep(ibp), rep(z)
+        self._g, self._fac = rep(g), rep(fac)
+        self._up = np.ascontiguousarray(up, dtype=float)
 
     def solve(self, rhs: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Solve ``(D_x (+) D_y + shift) x = rhs``; into ``out`` when given (``rhs`` kept)."""
         if rhs.shape != self.shape:
             raise ValueError(f"rhs shape {rhs.shape} does not match solver shape {self.shape}")
         apply_threads()
-        x = periodic_fft_solve(rhs, self._inv_lam, get_threads())
+        threads = get_threads()
+        if not self._thomas:
+            x = periodic_fft_solve(rhs, self._inv_lam, threads)
+        else:
+            nx, ny = self.shape
+            d = np.ascontiguousarray(sfft.rfft(rhs, axis=1, workers=threads))
+            pin = self.shift == 0.0
+            if pin:
+                c0 = d[:, 0].real.copy()
+            K.cyclic_thomas(
+                d.view(np.float64), self._m, self._ibp, self._up, self._z, self._g, self._fac
+            )
+            if pin:
+                d[:, 0] = sfft.irfft(sfft.rfft(c0) * self._inv_lamx, n=nx)
+            x = sfft.irfft(d, n=ny, axis=1, workers=threads, overwrite_x=True)
         if out is None:
             return x
         out[...] = x
@@ -513,6 +584,8 @@ class FastPeriodicSolver:
 
     def describe(self) -> str:
         """Human-readable account of the method."""
+        if self._thomas:
+            return "real FFT along y, compiled cyclic Thomas along x (doubly periodic)"
         return "real FFT along x and y (doubly periodic), diagonal solve"
 
 
