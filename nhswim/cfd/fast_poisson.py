@@ -458,8 +458,8 @@ class FastPeriodicSolver:
     Parameters
     ----------
     opx, opy : Op1D
-        Uniform periodic operators along x and y with FFT-friendly lengths
-        (:func:`nhswim.cfd.poisson._periodic_fft`).
+        Uniform periodic operators along x and y (constant coefficients
+        and weights) whose lengths have no prime factor above 13.
     shift : float
         Diagonal shift ``sigma`` (1/length^2): 0 for Poisson (the zero mode,
         the free constant, is dropped: the solution has zero mean),
