@@ -45,7 +45,7 @@ def _probe(code: str) -> str:
 
 
 def time_command(code: str, repeat: int) -> dict:
-    """Best wall time (s) of ``repeat`` fresh interpreters running ``code``, and what it imported."""
+    """Best wall time (s) of ``repeat`` fresh interpreters running ``code``; what it imported."""
     best = float("inf")
     heavy = ""
     for _ in range(repeat):
