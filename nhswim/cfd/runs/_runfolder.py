@@ -50,6 +50,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import TypedDict
 
 from nhswim.cfd.errors import CheckpointError
 
@@ -315,6 +316,13 @@ def checkpoint_step(name: str) -> int | None:
     return int(m.group(1)) if m else None
 
 
+def _step_of(name: str) -> int:
+    """The step of a name known to be a checkpoint file name (the sort key)."""
+    step = checkpoint_step(name)
+    assert step is not None, name
+    return step
+
+
 def read_pointer(folder: Path) -> tuple[dict | None, str | None]:
     """``checkpoints/latest.json`` as ``(pointer, problem)``; one of them is ``None``.
 
@@ -376,6 +384,14 @@ def verify(path: Path, pointer: dict | None) -> tuple[bytes | None, str | None]:
     return data, None
 
 
+class _Rejected(TypedDict):
+    """A checkpoint that :func:`find_checkpoint` passed over."""
+
+    file: str
+    step: int | None
+    reason: str
+
+
 def find_checkpoint(folder: Path) -> dict:
     """The newest checkpoint of ``folder`` that verifies, and what was passed over.
 
@@ -397,8 +413,10 @@ def find_checkpoint(folder: Path) -> dict:
     names = {p.name for p in cdir.glob("chk_*.npz") if checkpoint_step(p.name) is not None}
     if pointer is not None:
         names.add(pointer["file"])
-    rejected = []
-    for name in sorted(names, key=checkpoint_step, reverse=True):
+    rejected: list[_Rejected] = []
+    # every name is a checkpoint name: the globbed ones are filtered above and
+    # read_pointer refuses a pointer to any other file
+    for name in sorted(names, key=_step_of, reverse=True):
         data, why = verify(cdir / name, pointer)
         if data is not None:
             return {
