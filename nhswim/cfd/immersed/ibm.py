@@ -424,13 +424,15 @@ class ImmersedBoundary:
         """``(i, j, chi, vol)`` of a tabulated foil's faces, by the compiled kernel."""
         from nhswim.cfd.backend._kernels import raster_band
 
+        foil = body.shape
+        assert isinstance(foil, NacaFoil) and foil.margin is not None  # as _patch checks
         xs, ys, wx, wy = self._faces[comp]
         i0, i1, j0, j1 = block
-        rx0, ry0, rh, tab = body.shape._raster()
+        rx0, ry0, rh, tab = foil._raster()
         size = (i1 - i0) * (j1 - j0)
         ii, jj = np.empty(size, np.intp), np.empty(size, np.intp)
         chi, vol = np.empty(size), np.empty(size)
-        box = np.asarray(body.shape.bounds(), float)
+        box = np.asarray(foil.bounds(), float)
         n, eps_max = raster_band(
             xs,
             ys,
@@ -450,7 +452,7 @@ class ImmersedBoundary:
             float(ry0),
             float(rh),
             tab,
-            float(body.shape.margin),
+            float(foil.margin),
             self.width,
             self.retraction,
             ii,
@@ -544,6 +546,7 @@ class ImmersedBoundary:
         """
         if name not in self.patches or self.patches[name]["u"].force is None:
             raise ValueError(f"no forcing step has been taken for body {name!r} yet")
+        assert self.t is not None  # the forcing step has set it
         t0 = _time.perf_counter()
         body = next(b for b in self.bodies if b.name == name)
         if about is None:

@@ -372,6 +372,7 @@ class ControlVolume:
         elif self._prev_flux is not None and self._prev_flux[0] == s.step - 1:
             conv_old = self._prev_flux[1]
         else:
+            assert s.hv_prev is not None  # set together with hu_prev
             conv_old = self._volume_flux(s.hu_prev, s.hv_prev)
         self._prev_flux = (int(s.step), conv)
         self._begun = {
@@ -422,8 +423,8 @@ class ControlVolume:
             "pressure": self._pressure(s.p),
             "viscous": 0.5 * (b["visc"] + visc1),
         }
-        self.terms = {k: tuple(float(x) for x in v) for k, v in parts.items()}
-        tot = sum(parts.values())
+        self.terms = {k: (float(v[0]), float(v[1]), float(v[2])) for k, v in parts.items()}
+        tot = sum(parts.values(), np.zeros(3))
         return BodyLoad(float(tot[0]), float(tot[1]), float(tot[2]), self.about, float(s.t))
 
     def step(self, s: FlowState, dt: float | None = None) -> tuple[BodyLoad, BodyLoad]:
@@ -720,6 +721,7 @@ def chord_distribution(
     moment = float(s_f[inside] @ ln[inside])
     L_cp = moment / F_n if F_n != 0.0 else math.nan
     out = ~inside
+    assert ib.t is not None  # _check_forced: a forcing step has set it
     return ChordLoad(
         s=0.5 * (e[1:] + e[:-1]),
         edges=e,

@@ -23,7 +23,7 @@ The CFD works per unit density and per unit depth: a mass ``m`` here is
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -165,7 +165,11 @@ def _as_function(name: str, f: _Fun) -> Callable[[float], float]:
     val = float(f)
     if not math.isfinite(val):
         raise ValueError(f"{name} = {f!r} is not a finite number or a function of time")
-    return lambda t, _v=val: _v
+
+    def constant(t: float) -> float:
+        return val
+
+    return constant
 
 
 def _derivatives(f: Callable[[float], float], t: float, h: float) -> tuple[float, float]:
@@ -359,7 +363,7 @@ class FreeMotion(Motion):
         *,
         mass: float | None = None,
         inertia: float | None = None,
-        free: tuple[str, ...] = ("x", "y"),
+        free: Sequence[str] = ("x", "y"),
         position=(0.0, 0.0),
         theta: float = 0.0,
         velocity=(0.0, 0.0),
@@ -384,12 +388,16 @@ class FreeMotion(Motion):
             val = inertia if d == "theta" else mass
             name = "inertia" if d == "theta" else "mass"
             if d in free:
-                ok = val is not None and not isinstance(val, bool)
                 try:
-                    ok = ok and float(val) > 0 and math.isfinite(float(val))
+                    ok = (
+                        val is not None
+                        and not isinstance(val, bool)
+                        and float(val) > 0
+                        and math.isfinite(float(val))
+                    )
                 except (TypeError, ValueError):
                     ok = False
-                if not ok:
+                if not ok or val is None:
                     raise ValueError(
                         f"{name} = {val!r} is not in the allowed range (0, inf) "
                         f"(needed because {d!r} is free)"

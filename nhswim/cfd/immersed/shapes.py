@@ -437,7 +437,8 @@ class NacaFoil(Shape):
         if not 0.0 < t <= 0.5:
             raise ValueError(f"thickness = {self.thickness!r} is not in the allowed range (0, 0.5]")
         margin = 0.1 * c if self.margin is None else _positive("margin", self.margin)
-        if not (isinstance(self.raster, int | np.integer) and 50 <= self.raster <= 20000):
+        raster: object = self.raster  # as given, not yet checked
+        if not (isinstance(raster, int | np.integer) and 50 <= raster <= 20000):
             raise ValueError(f"raster = {self.raster!r} is not an integer in [50, 20000]")
         object.__setattr__(self, "chord", c)
         object.__setattr__(self, "thickness", t)
@@ -513,6 +514,7 @@ class NacaFoil(Shape):
             b = self.bounds()
             dx = np.maximum(np.maximum(b[0] - xi[o], xi[o] - b[1]), 0.0)
             dy = np.maximum(np.maximum(b[2] - eta[o], eta[o] - b[3]), 0.0)
+            assert self.margin is not None  # __post_init__ sets it
             out[o] = np.maximum(np.hypot(dx, dy), self.margin)
         return out
 
