@@ -304,7 +304,10 @@ def set_threads(n: int | None) -> int:
     threads = 0 is not an integer in the allowed range [1, 1024]
     >>> _ = set_threads(None)  # back to NHSWIM_CFD_THREADS (1 when unset)
     """
-    if n is not None and (isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 1024):
+    given: object = n  # as given, not yet checked
+    if given is not None and (
+        isinstance(given, bool) or not isinstance(given, int) or not 1 <= given <= 1024
+    ):
         raise ValueError(f"threads = {n!r} is not an integer in the allowed range [1, 1024]")
     _state["threads"] = n
     return get_threads()

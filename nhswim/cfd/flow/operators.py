@@ -148,6 +148,7 @@ class Op1D:
             theta = np.pi * (k + 1) / (2 * (n + 1))
         else:
             raise ValueError(f"operator has no fast transform (ends {self.ends})")
+        assert h is not None  # fast_kind is None without a uniform spacing
         return -4.0 / h**2 * np.sin(theta) ** 2
 
     def dense(self) -> np.ndarray:
