@@ -40,7 +40,8 @@ def _resample(df: pd.DataFrame, t0: float, period: float, n: int) -> pd.DataFram
     tt = t0 + ph * period
     out = {"phase": ph, "t": tt}
     for c in df.columns:
-        if c == "t" or not np.issubdtype(df[c].dtype, np.number):
+        dtype = df[c].dtype
+        if c == "t" or not (isinstance(dtype, np.dtype) and np.issubdtype(dtype, np.number)):
             continue
         y = df[c].to_numpy(dtype=float)
         ok = np.isfinite(y)
@@ -231,9 +232,11 @@ def steady_state(
     for name, v in (("force_tol", force_tol), ("speed_tol", speed_tol)):
         if not (v > 0 and math.isfinite(v)):
             raise ValueError(f"{name} = {v!r} is not in the allowed range (0, inf)")
-    if not (isinstance(n_periods, int) and n_periods >= 1):
+    n_given: object = n_periods  # as given, not yet checked
+    if not (isinstance(n_given, int) and n_given >= 1):
         raise ValueError(f"n_periods = {n_periods!r} is not an integer >= 1")
-    if not (isinstance(min_periods, int) and min_periods >= 1):
+    min_given: object = min_periods
+    if not (isinstance(min_given, int) and min_given >= 1):
         raise ValueError(f"min_periods = {min_periods!r} is not an integer >= 1")
     out = {
         "steady": False,
@@ -585,7 +588,8 @@ def extrapolated_speed(table: pd.DataFrame, *, spacing: int = 5) -> dict[str, fl
     >>> round(float(np.log(0.003 / (0.1 * 0.8**10)) / np.log(0.8)), 3)
     5.714
     """
-    if not (isinstance(spacing, int) and spacing >= 1):
+    given: object = spacing  # as given, not yet checked
+    if not (isinstance(given, int) and given >= 1):
         raise ValueError(f"spacing = {spacing!r} is not an integer >= 1")
     nan = {"U_s_extrapolated": math.nan, "ratio": math.nan, "periods_to_1pct": math.nan}
     if len(table) < 2 * spacing + 1:

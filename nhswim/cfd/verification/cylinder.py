@@ -112,7 +112,8 @@ def cylinder_grid(
         per_d = CYLINDER_RESOLUTIONS[resolution]
     else:
         per_d = resolution
-    if not (isinstance(per_d, int) and 8 <= per_d <= 200):
+    cells: object = per_d  # as given (or looked up), not yet checked
+    if not (isinstance(cells, int) and 8 <= cells <= 200):
         raise ValueError(
             f"resolution = {resolution!r}: cells per diameter must be an integer in [8, 200]"
         )

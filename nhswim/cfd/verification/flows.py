@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from importlib import resources
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -163,7 +164,7 @@ def taylor_green_errors(
         (0.5 * (eu[1:] ** 2 + eu[:-1] ** 2) * area).sum() / area.sum()
         + (0.5 * (ev[:, 1:] ** 2 + ev[:, :-1] ** 2) * area).sum() / area.sum()
     )
-    out = {
+    out: dict[str, Any] = {
         "n": int(n),
         "h": float(max(g.x.widths.max(), g.y.widths.max())),
         "dt": float(s.dt_prev),
@@ -421,7 +422,7 @@ def cavity_errors(
     ev = (v_at - gv[col].to_numpy())[inner_v.to_numpy()]
     yy = np.linspace(0, 1, 2001)
     uu = CubicSpline(y, uline)(yy)
-    out = {
+    out: dict[str, Any] = {
         "re": float(re),
         "n": int(n),
         "t": float(s.t),

@@ -289,7 +289,8 @@ def taylor_couette(
     >>> round(r["torque_error"], 2)
     -0.36
     """
-    if not (isinstance(n, int) and 8 <= n <= 4096):
+    given: object = n  # as given, not yet checked
+    if not (isinstance(given, int) and 8 <= given <= 4096):
         raise ValueError(f"n = {n!r} is not an integer in [8, 4096]")
     if not 0 < r1 < r2 < ring < half_width:
         raise ValueError(
@@ -717,7 +718,8 @@ def run_cylinder(
     """
     re = float(re)
     per_d = _per_diameter(resolution)
-    if not (isinstance(cycles, int) and 2 <= cycles <= 1000):
+    given: object = cycles  # as given, not yet checked
+    if not (isinstance(given, int) and 2 <= given <= 1000):
         raise ValueError(f"cycles = {cycles!r} is not an integer in [2, 1000]")
     shedding = re >= RE_CRITICAL
     if perturb is None:
@@ -1042,7 +1044,9 @@ def cv_comparison(
     cvs = [ControlVolume(flow, b, about=(0.0, 0.0)) for b in boxes]
     period = 1.0 / r["strouhal"]
     t_end = s.t + period
-    tt, ib, cv = [], [], [[] for _ in boxes]
+    tt: list[float] = []
+    ib: list[tuple[float, float]] = []
+    cv: list[list[tuple[float, float]]] = [[] for _ in boxes]
     while s.t < t_end - 1e-9:
         for c in cvs:
             c.begin(s)
