@@ -54,11 +54,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
+from nhswim.cfd.immersed.loads import ControlVolume  # noqa: E402
 from nhswim.cfd.verification.cylinder import CYLINDER_RESOLUTIONS  # noqa: E402
 from nhswim.cfd.verification.immersed import (  # noqa: E402
     CYLINDER_REFERENCES,
     run_cylinder,
-    shift_study,
     taylor_couette,
     taylor_couette_convergence,
     taylor_couette_exact,
@@ -141,14 +141,158 @@ def part_re100() -> None:
         _merge("re100", {"runs": runs, "history": hist})
 
 
+def shift_study(
+    re: float = 40.0,
+    resolution: str | int = "coarse",
+    shifts=None,
+    *,
+    t_end: float | None = None,
+    **options,
+) -> dict:
+    """Drag of the cylinder displaced by fractions of a cell.
+
+    One ``run_cylinder`` per offset; a method insensitive to where the
+    body sits on the grid gives the same drag for every one.
+
+    Parameters
+    ----------
+    re : float
+        Reynolds number, as ``run_cylinder``.
+    resolution : str or int
+        Named resolution or cells per diameter, as ``run_cylinder``.
+    shifts : sequence of (float, float), optional
+        Offsets in cells; default ``(k/10, k/10)`` for ``k = 0..9`` (diagonal).
+    t_end : float, optional
+        Run every shift to this fixed time instead of to a steady state (the
+        drag at one time is compared across positions).
+
+    **options
+        Further arguments of ``run_cylinder``.
+
+    Returns
+    -------
+    dict
+        ``shifts``, ``cd``, ``recirculation_length``, ``cd_range`` (max - min),
+        ``cd_mean``.
+
+    See Also
+    --------
+    nhswim.cfd.verification.immersed.run_cylinder : One position.
+    nhswim.cfd.verification.immersed.recirculation_length : The bubble length of each run.
+    """
+    if shifts is None:
+        shifts = [(k / 10, k / 10) for k in range(10)]
+    runs = []
+    for sh in shifts:
+        opts = dict(options)
+        if t_end is not None:
+            opts.update(t_max=t_end, steady_tol=0.0)
+        runs.append(run_cylinder(re, resolution, shift=tuple(sh), **opts))
+    cd = np.array([r["cd_mean"] for r in runs])
+    return {
+        "re": float(re),
+        "resolution": resolution,
+        "shifts": [list(map(float, s)) for s in shifts],
+        "cd": cd.tolist(),
+        "recirculation_length": [r["recirculation_length"] for r in runs],
+        "cd_range": float(cd.max() - cd.min()),
+        "cd_mean": float(cd.mean()),
+        "t_end": [r["t_end"] for r in runs],
+    }
+
+
+def cv_comparison(
+    re: float = 100.0,
+    resolution: str | int = "default",
+    *,
+    develop_cycles: int = 10,
+    boxes=((-1.0, 1.5, -1.25, 1.25), (-0.75, 2.5, -1.0, 1.0)),
+) -> dict:
+    """Forcing (Uhlmann) load against control-volume loads over one shedding period.
+
+    The flow is developed for ``develop_cycles`` lift periods by
+    ``run_cylinder``, then stepped over one more period with a
+    :class:`~nhswim.cfd.ControlVolume` on each box of ``boxes``
+    (grid-frame ``(x0, x1, y0, y1)``, inside the uniform fine region).
+
+    Parameters
+    ----------
+    re : float
+        Reynolds number ``U D / nu`` (a shedding flow, ``>= 47``).
+    resolution : str or int
+        Named resolution or cells per diameter, as ``run_cylinder``.
+    develop_cycles : int
+        Lift periods run before the compared one, ``>= 2``.
+    boxes : sequence of tuple of float
+        Control-volume boxes ``(x0, x1, y0, y1)`` in diameters.
+
+    Returns
+    -------
+    dict
+        ``t``, ``cd_ib``, ``cl_ib`` and, per box, ``cd_cv``/``cl_cv`` series
+        (first box) and ``rms_cd``/``rms_cl``/``max_cd``/``max_cl``
+        differences (``boxes_rms``), with ``cd_rms_signal`` and
+        ``cl_rms_signal`` (the RMS of the coefficients' fluctuations) for scale.
+
+    See Also
+    --------
+    nhswim.cfd.ControlVolume : The momentum balance on a box.
+    nhswim.cfd.ImmersedBoundary : The forcing and its load.
+    nhswim.cfd.verification.immersed.run_cylinder : The run that develops the shedding.
+    """
+    r = run_cylinder(re, resolution, cycles=develop_cycles, keep_flow=True)
+    flow, s = r["flow"], r["state"]
+    cvs = [ControlVolume(flow, b, about=(0.0, 0.0)) for b in boxes]
+    period = 1.0 / r["strouhal"]
+    t_end = s.t + period
+    tt: list[float] = []
+    ib: list[tuple[float, float]] = []
+    cv: list[list[tuple[float, float]]] = [[] for _ in boxes]
+    while s.t < t_end - 1e-9:
+        for c in cvs:
+            c.begin(s)
+        flow.step(s)
+        tt.append(s.t)
+        ld = flow.loads["cylinder"]
+        ib.append((2.0 * ld.fx, 2.0 * ld.fy))
+        for k, c in enumerate(cvs):
+            lc = c.end(s)
+            cv[k].append((2.0 * lc.fx, 2.0 * lc.fy))
+    ib_a = np.array(ib)
+    per_box = []
+    for c, series in zip(cvs, cv, strict=True):
+        d = np.array(series) - ib_a
+        per_box.append(
+            {
+                "box": list(c.box),
+                "rms_cd": float(np.sqrt(np.mean(d[:, 0] ** 2))),
+                "rms_cl": float(np.sqrt(np.mean(d[:, 1] ** 2))),
+                "max_cd": float(np.abs(d[:, 0]).max()),
+                "max_cl": float(np.abs(d[:, 1]).max()),
+            }
+        )
+    cv0 = np.array(cv[0])
+    return {
+        "re": float(re),
+        "resolution": resolution,
+        "period": period,
+        "t": np.round(tt, 6).tolist(),
+        "cd_ib": ib_a[:, 0].tolist(),
+        "cl_ib": ib_a[:, 1].tolist(),
+        "cd_cv": cv0[:, 0].tolist(),
+        "cl_cv": cv0[:, 1].tolist(),
+        "boxes_rms": per_box,
+        "cd_rms_signal": float(np.std(ib_a[:, 0])),
+        "cl_rms_signal": float(np.std(ib_a[:, 1])),
+    }
+
+
 def part_shift() -> None:
     res = shift_study(40.0, "coarse", t_end=60.0)
     _merge("shift", res)
 
 
 def part_cv() -> None:
-    from nhswim.cfd.verification.immersed import cv_comparison
-
     _merge("cv", cv_comparison())
 
 
