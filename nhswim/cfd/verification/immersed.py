@@ -10,9 +10,9 @@
 * Flow past a fixed circular cylinder (:func:`cylinder_flow`,
   :func:`run_cylinder`) on the domain of :mod:`nhswim.cfd.verification.cylinder`: drag,
   lift, Strouhal number and, for steady flows, the length of the
-  recirculation bubble; the sub-cell position study (:func:`shift_study`);
-  the forcing load against control-volume loads over a shedding period
-  (:func:`cv_comparison`).
+  recirculation bubble (the studies of the sub-cell position and of the
+  forcing load against control volumes are in
+  ``benchmarks/cfd_ib_verification.py``).
 
 Published values used for comparison are in :data:`CYLINDER_REFERENCES`.
 """
@@ -559,7 +559,6 @@ def recirculation_length(solver: Solver, state, centre=(0.0, 0.0), radius: float
     See Also
     --------
     nhswim.cfd.verification.immersed.run_cylinder : Uses it on the steady wakes (``re < 47``).
-    nhswim.cfd.verification.immersed.shift_study : Its value at several sub-cell positions.
 
     Examples
     --------
@@ -873,8 +872,6 @@ def cylinder_flow(
     See Also
     --------
     nhswim.cfd.verification.immersed.run_cylinder : The run with all its options.
-    nhswim.cfd.verification.immersed.shift_study : The drag at sub-cell positions of the cylinder.
-    nhswim.cfd.verification.immersed.cv_comparison : The forcing load against control volumes.
 
     Examples
     --------
