@@ -145,7 +145,7 @@ def motion_config(d: dict | None, where: str = "motion") -> dict:
     See Also
     --------
     nhswim.cfd.motion_from_config : The motion of a description.
-    nhswim.cfd.immersed.config : A body description, with its motion.
+    nhswim.cfd.body_config : A body description, with its motion.
 
     Examples
     --------
@@ -432,7 +432,7 @@ def bodies_config(bodies) -> list[dict] | None:
     Parameters
     ----------
     bodies : list of dict or None
-        Body descriptions (:func:`~nhswim.cfd.immersed.config`).
+        Body descriptions (:func:`~nhswim.cfd.body_config`).
 
     Returns
     -------
@@ -446,7 +446,7 @@ def bodies_config(bodies) -> list[dict] | None:
 
     See Also
     --------
-    nhswim.cfd.immersed.config : One description.
+    nhswim.cfd.body_config : One description.
     nhswim.cfd.ImmersedCase : Steps a solver with these bodies.
 
     Examples
@@ -520,7 +520,7 @@ def body_from_config(d: dict) -> Body:
     Parameters
     ----------
     d : dict
-        A body description (checked by :func:`~nhswim.cfd.immersed.config`).
+        A body description (checked by :func:`~nhswim.cfd.body_config`).
 
     Returns
     -------
@@ -529,7 +529,7 @@ def body_from_config(d: dict) -> Body:
 
     See Also
     --------
-    nhswim.cfd.immersed.config : Validates the description.
+    nhswim.cfd.body_config : Validates the description.
     nhswim.cfd.motion_from_config : Its motion.
     nhswim.cfd.Body : What it returns.
 

@@ -680,7 +680,7 @@ def shape_from_dict(d: dict) -> Shape:
     See Also
     --------
     nhswim.cfd.Shape : Whose ``to_dict`` writes the form read here.
-    nhswim.cfd.immersed.config : Validates a body description with its shape.
+    nhswim.cfd.body_config : Validates a body description with its shape.
 
     Examples
     --------

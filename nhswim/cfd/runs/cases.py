@@ -27,7 +27,7 @@ Cases (:data:`CASES`):
     ``resolution`` set to a name of :data:`nhswim.cfd.flow.grid.RESOLUTIONS` the
     slot-car domain and grid are used instead (the vortex is then at the
     anchor, the future place of the body).  It may carry ``bodies`` (a list of
-    body descriptions, :mod:`nhswim.cfd.immersed.config`); it then starts from the
+    body descriptions, :func:`nhswim.cfd.body_config`); it then starts from the
     uniform stream without the vortex.
 
 Cases with immersed bodies on the cylinder domain of :mod:`nhswim.cfd.verification.cylinder`
