@@ -46,20 +46,20 @@ from nhswim.steady._arguments import (
 )
 from nhswim.steady._collocation import (
     CollocationScheme,
-    _defect_states,
-    _dense,
     _eigvals,
     _ode_defect,
-    _problem_fourier_rows,
     _quadrature_fourier,
-    _summary_matrix,
-    _summary_samples,
 )
 from nhswim.steady._floquet import floquet_multipliers
 from nhswim.steady._hb_system import linear_stroke_guess
 from nhswim.steady._orbit_problem import (
     OrbitProblem,
     Waveforms,
+    _defect_states,
+    _dense,
+    _problem_fourier_rows,
+    _summary_matrix,
+    _summary_samples,
     orbit_problem,
     parameter_vector,
     structural_equations,
