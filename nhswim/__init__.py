@@ -43,6 +43,7 @@ _EXPORTS: dict[str, str] = {
     "slot_car_equations": "nhswim.model",
     "ChainSpec": "nhswim.model",
     "ChainModel": "nhswim.model",
+    "Swimmer": "nhswim.model",
     "load_swimmer": "nhswim.model",
     # time integration
     "simulate": "nhswim.integrate",
@@ -87,6 +88,7 @@ __all__ = [
     "SlotCarModel",
     "SteadyState",
     "SteadyStateNotReached",
+    "Swimmer",
     "VelocityConstraint",
     "blasius_drag_coefficient",
     "calibrate_drag",
@@ -144,6 +146,7 @@ if TYPE_CHECKING:  # what type checkers and IDEs see: the same names, eagerly
         RigidBody,
         SlotCarEquations,
         SlotCarModel,
+        Swimmer,
         VelocityConstraint,
         blasius_drag_coefficient,
         load_swimmer,

@@ -26,6 +26,7 @@ from nhswim.integrate._options import IDASOptions
 from nhswim.integrate._sundials import CapturedStderr, failure_report
 from nhswim.model._chain_model import ChainModel
 from nhswim.model._efficiency import Efficiency, stroke_efficiency
+from nhswim.model._protocol import CHAIN, swimmer_family
 
 __all__ = ["ChainSimulationResult", "simulate_chain", "chain_frame"]
 
@@ -251,8 +252,7 @@ def simulate_chain(
     >>> print(f"{chain.mean_speed:.9f} {slot.cycle['U'].iloc[-1]:.9f}")  # m/s
     0.482595464 0.482595464
     """
-    if not isinstance(model, ChainModel):
-        raise TypeError(f"model must be a ChainModel, got {type(model).__name__}")
+    swimmer_family("model", model, (CHAIN,))
     periods, n, steady_tol = check_sampling(periods, samples_per_period, steady_tol, allow_large)
     opts = idas_options(options, rtol, atol)
     initial = initial_values(initial, model.state_names)

@@ -17,6 +17,7 @@ import math
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import cast
 
 import casadi as ca
 import numpy as np
@@ -29,6 +30,7 @@ from nhswim.integrate._arguments import (
     initial_values,
     output_times,
 )
+from nhswim.integrate._chain_simulate import simulate_chain
 from nhswim.integrate._options import IDASOptions
 from nhswim.integrate._stroke import (
     SteadyState,
@@ -41,6 +43,7 @@ from nhswim.integrate._sundials import CapturedStderr, failure_report
 from nhswim.model._chain_model import ChainModel
 from nhswim.model._drag import drag_force_numpy
 from nhswim.model._params import Params
+from nhswim.model._protocol import CHAIN, SLOT_CAR, swimmer_family
 from nhswim.model._slotcar import SlotCarModel
 
 __all__ = ["simulate", "SimulationResult"]
@@ -326,13 +329,11 @@ def simulate(
     >>> print(f"{dU[50] / dU[49]:.4f} {np.abs(orbit.floquet_multipliers).max():.4f}")
     0.7923 0.7923
     """
-    if isinstance(model, ChainModel):
-        from nhswim.integrate._chain_simulate import simulate_chain
-
+    if swimmer_family("model", model, (SLOT_CAR, CHAIN)) == CHAIN:
         if t_eval is not None:
             raise ValueError("t_eval: not supported for a ChainModel (use the regular grid)")
         return simulate_chain(  # type: ignore[return-value]
-            model,
+            cast(ChainModel, model),
             periods=periods,
             initial=initial,
             samples_per_period=samples_per_period,
@@ -343,15 +344,12 @@ def simulate(
             energy=energy,
             allow_large=allow_large,
         )
-    if not isinstance(model, SlotCarModel):
-        raise TypeError(f"model must be a SlotCarModel, got {type(model).__name__}")
+    model = cast(SlotCarModel, model)
     periods, n, steady_tol = check_sampling(periods, samples_per_period, steady_tol, allow_large)
     opts = idas_options(options, rtol, atol)
-    x0 = [0.0, 0.0, 0.0]
-    for k, val in initial_values(initial, ("x", "v", "theta")).items():
-        x0[("x", "v", "theta").index(k)] = val
+    x0 = model.initial_state(initial_values(initial, model.state_names)).tolist()
     p = model.params
-    grid, tout, t_eval = output_times(p.period, periods, n, t_eval)
+    grid, tout, t_eval = output_times(model.period, periods, n, t_eval)
 
     X, Q, stats = _integrate(model, tout, opts, x0, energy)
     frame = _frame(model, tout, X)

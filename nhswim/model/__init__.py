@@ -16,27 +16,50 @@ and :class:`LinkDrag`; :func:`chain_equations`, :class:`ChainModel`), of
 which the slot car is the two-link, slot-head, one-fin instance
 (:func:`slot_car_spec`). :class:`Efficiency` and :func:`stroke_efficiency`
 measure a stroke's power, Froude efficiency and cost of transport.
+Both numeric models implement :class:`Swimmer`, what the integrators and the
+steady-state solvers need of a model.
+
+The names are imported on first use (PEP 562), so that importing a light
+part (the parameter table, the protocol) loads no CasADi.
 """
 
 from __future__ import annotations
 
-from nhswim.model._chain import ChainEquations, chain_equations
-from nhswim.model._chain_model import ChainModel
-from nhswim.model._chain_spec import ChainSpec, Fin, Joint, Link, LinkDrag, slot_car_spec
-from nhswim.model._display import format_equations, to_sympy
-from nhswim.model._drag import drag_force
-from nhswim.model._efficiency import Efficiency, stroke_efficiency
-from nhswim.model._mechanics import (
-    ConstrainedEquations,
-    Load,
-    Mechanism,
-    RigidBody,
-    VelocityConstraint,
-)
-from nhswim.model._params import Params, blasius_drag_coefficient
-from nhswim.model._slotcar import SlotCarEquations, SlotCarModel, slot_car_equations
-from nhswim.model._swimmer_file import load_swimmer, parse_swimmer
-from nhswim.model._truncation import order_in, truncate
+import importlib
+from typing import TYPE_CHECKING, Any
+
+#: Where each name lives: ``name -> module``.
+_EXPORTS: dict[str, str] = {
+    "ChainEquations": "nhswim.model._chain",
+    "chain_equations": "nhswim.model._chain",
+    "ChainModel": "nhswim.model._chain_model",
+    "ChainSpec": "nhswim.model._chain_spec",
+    "Fin": "nhswim.model._chain_spec",
+    "Joint": "nhswim.model._chain_spec",
+    "Link": "nhswim.model._chain_spec",
+    "LinkDrag": "nhswim.model._chain_spec",
+    "slot_car_spec": "nhswim.model._chain_spec",
+    "format_equations": "nhswim.model._display",
+    "to_sympy": "nhswim.model._display",
+    "drag_force": "nhswim.model._drag",
+    "Efficiency": "nhswim.model._efficiency",
+    "stroke_efficiency": "nhswim.model._efficiency",
+    "ConstrainedEquations": "nhswim.model._mechanics",
+    "Load": "nhswim.model._mechanics",
+    "Mechanism": "nhswim.model._mechanics",
+    "RigidBody": "nhswim.model._mechanics",
+    "VelocityConstraint": "nhswim.model._mechanics",
+    "Params": "nhswim.model._params",
+    "blasius_drag_coefficient": "nhswim.model._params",
+    "Swimmer": "nhswim.model._protocol",
+    "SlotCarEquations": "nhswim.model._slotcar",
+    "SlotCarModel": "nhswim.model._slotcar",
+    "slot_car_equations": "nhswim.model._slotcar",
+    "load_swimmer": "nhswim.model._swimmer_file",
+    "parse_swimmer": "nhswim.model._swimmer_file",
+    "order_in": "nhswim.model._truncation",
+    "truncate": "nhswim.model._truncation",
+}
 
 __all__ = [
     "ChainEquations",
@@ -54,6 +77,7 @@ __all__ = [
     "RigidBody",
     "SlotCarEquations",
     "SlotCarModel",
+    "Swimmer",
     "VelocityConstraint",
     "blasius_drag_coefficient",
     "chain_equations",
@@ -68,3 +92,72 @@ __all__ = [
     "to_sympy",
     "truncate",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """Import a name on first access."""
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(_EXPORTS[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(__all__) | set(globals()))
+
+
+if TYPE_CHECKING:  # what type checkers and IDEs see: the same names, eagerly
+    from nhswim.model._chain import (
+        ChainEquations,
+        chain_equations,
+    )
+    from nhswim.model._chain_model import (
+        ChainModel,
+    )
+    from nhswim.model._chain_spec import (
+        ChainSpec,
+        Fin,
+        Joint,
+        Link,
+        LinkDrag,
+        slot_car_spec,
+    )
+    from nhswim.model._display import (
+        format_equations,
+        to_sympy,
+    )
+    from nhswim.model._drag import (
+        drag_force,
+    )
+    from nhswim.model._efficiency import (
+        Efficiency,
+        stroke_efficiency,
+    )
+    from nhswim.model._mechanics import (
+        ConstrainedEquations,
+        Load,
+        Mechanism,
+        RigidBody,
+        VelocityConstraint,
+    )
+    from nhswim.model._params import (
+        Params,
+        blasius_drag_coefficient,
+    )
+    from nhswim.model._protocol import (
+        Swimmer,
+    )
+    from nhswim.model._slotcar import (
+        SlotCarEquations,
+        SlotCarModel,
+        slot_car_equations,
+    )
+    from nhswim.model._swimmer_file import (
+        load_swimmer,
+        parse_swimmer,
+    )
+    from nhswim.model._truncation import (
+        order_in,
+        truncate,
+    )

@@ -11,6 +11,7 @@ continuation and the optimal-gait NLP).
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping
 
 import casadi as ca
 import numpy as np
@@ -24,6 +25,7 @@ from nhswim.model._chain import (
     waveform_expressions,
 )
 from nhswim.model._chain_spec import ChainSpec
+from nhswim.model._protocol import CHAIN, Swimmer
 
 __all__ = ["ChainModel"]
 
@@ -50,7 +52,7 @@ def _truncated(spec: ChainSpec, order: int) -> ChainEquations:
     return chain_equations(spec).truncated(order)
 
 
-class ChainModel:
+class ChainModel(Swimmer):
     """A chain swimmer ready to integrate and to solve for steady strokes.
 
     Parameters
@@ -100,7 +102,6 @@ class ChainModel:
         self.spec = spec
         self.equations = chain_equations(spec) if order is None else _truncated(spec, int(order))
         eqs = self.equations
-        self.state_names = eqs.state_names
         self.gait = gait_vector(spec)
         self.gait_names = gait_names(spec)
         self._z = eqs.state
@@ -123,6 +124,16 @@ class ChainModel:
         self._integrators: dict = {}
 
     # ---------------------------------------------------------------- info
+    @property
+    def family(self) -> str:
+        """``"chain"``: the solvers of :class:`~nhswim.model.Swimmer` that take it."""
+        return CHAIN
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The state entries (free coordinates, then independent velocities)."""
+        return self.equations.state_names
+
     @property
     def kind(self) -> str:
         """``"full"``, ``"cubic"`` or ``"order-N"``."""
@@ -191,7 +202,7 @@ class ChainModel:
         names = list(OUTPUTS) + ["phi_driven", "phidot_driven"]
         return {k: np.asarray(v, float).reshape(-1, m) for k, v in zip(names, res, strict=True)}
 
-    def initial_state(self, values: dict | None = None) -> np.ndarray:
+    def initial_state(self, values: Mapping[str, float] | None = None) -> np.ndarray:
         """A state vector: zeros (rest), with the named entries replaced."""
         z = np.zeros(len(self.state_names))
         for k, v in (values or {}).items():

@@ -13,7 +13,7 @@ and compiles CasADi functions.
 from __future__ import annotations
 
 import functools
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import casadi as ca
@@ -22,6 +22,7 @@ import numpy as np
 from nhswim.model._drag import drag_force
 from nhswim.model._mechanics import Load, Mechanism, RigidBody
 from nhswim.model._params import Params, check_model_scales
+from nhswim.model._protocol import SLOT_CAR, Swimmer
 from nhswim.model._truncation import truncate
 
 __all__ = ["SlotCarEquations", "SlotCarModel", "slot_car_equations"]
@@ -312,7 +313,11 @@ def _truncated_equations(
     return slot_car_equations(fin_position).truncated(order, small)
 
 
-class SlotCarModel:
+#: The state entries of :class:`SlotCarModel`, in order.
+_STATE_NAMES = ("x", "v", "theta")
+
+
+class SlotCarModel(Swimmer):
     """Numeric slot-car model for one set of parameters.
 
     Parameters
@@ -398,6 +403,35 @@ class SlotCarModel:
     def fin_position(self) -> float:
         """Knife-edge distance from the joint over the tail length ``2 l2``."""
         return self._eqs.fin_position
+
+    # ------------------------------------------------- the Swimmer protocol
+    @property
+    def family(self) -> str:
+        """``"slot-car"``: the solvers of :class:`~nhswim.model.Swimmer` that take it."""
+        return SLOT_CAR
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The state entries: position ``x`` (m), speed ``v`` (m/s), head angle ``theta`` (rad)."""
+        return _STATE_NAMES
+
+    @property
+    def period(self) -> float:
+        """Stroke period ``2 pi / omega``, s."""
+        return self.params.period
+
+    def rate(self, z: Sequence[float] | np.ndarray, t: float) -> np.ndarray:
+        """Time derivative ``(v, f, g)`` of the state ``z = (x, v, theta)`` at time ``t``."""
+        return np.asarray(self.ode(float(t), np.asarray(z, float)), float).ravel()
+
+    def initial_state(self, values: Mapping[str, float] | None = None) -> np.ndarray:
+        """A state vector ``(x, v, theta)``: zeros (rest), with the named entries replaced."""
+        z = np.zeros(len(_STATE_NAMES))
+        for k, v in (values or {}).items():
+            if k not in _STATE_NAMES:
+                raise KeyError(f"unknown state {k!r}; known: {_STATE_NAMES}")
+            z[_STATE_NAMES.index(k)] = float(v)
+        return z
 
     # ------------------------------------------------------------ building
     @property

@@ -229,9 +229,10 @@ def _model_at(model: SlotCarModel, parameter: str, value: float) -> SlotCarModel
 
 def _waveforms_at(model, parameter: str, value: float) -> Waveforms:
     """The light model at ``parameter = value`` (``model``: SlotCarModel or Waveforms)."""
-    eqs = model.equations if isinstance(model, Waveforms) else model._eqs
+    base = Waveforms.of(model)
     # dataclasses.replace validates like Params.replace, without its dict round trip
-    return Waveforms(eqs, dataclasses.replace(model.params, **{parameter: value}), model.kind)
+    params = dataclasses.replace(base.params, **{parameter: value})
+    return Waveforms(base.equations, params, base.kind)
 
 
 def _grid(model, prob, parameter, values, solver, initial, progress):
@@ -240,7 +241,7 @@ def _grid(model, prob, parameter, values, solver, initial, progress):
 
 def _grid_rows(model, prob, parameter, values, solver, initial, progress) -> list[dict]:
     """The rows of a grid continuation (``model``: a SlotCarModel or Waveforms)."""
-    base = model if isinstance(model, Waveforms) else Waveforms.of(model)
+    base = Waveforms.of(model)
     rows: list[dict] = []
     history: list[tuple[float, np.ndarray]] = []
     for value in values:

@@ -41,6 +41,7 @@ from nhswim._errors import CONVERGED, ConvergenceError
 from nhswim.integrate._stroke import SteadyState, SteadyStateAttributes, parabolic_peak
 from nhswim.model._drag import drag_force, drag_force_numpy
 from nhswim.model._params import Params
+from nhswim.model._protocol import SLOT_CAR, swimmer_family
 from nhswim.model._slotcar import PARAMETER_SYMBOLS, SlotCarModel
 from nhswim.steady._arguments import (
     check_hb_size,
@@ -480,8 +481,7 @@ def harmonic_balance(
     >>> hb.max_residual < 1e-12
     True
     """
-    if not isinstance(model, SlotCarModel):
-        raise TypeError(f"model must be a SlotCarModel, got {type(model).__name__}")
+    swimmer_family("model", model, (SLOT_CAR,))
     H = integer("harmonics", harmonics, 1)
     hold_speed = H == 1 if hold_speed is None else flag("hold_speed", hold_speed)
     if samples is None:

@@ -356,14 +356,24 @@ class Waveforms:
     with the parameters as inputs, which keeps continuation steps cheap.
     """
 
-    def __init__(self, equations, params: Params, kind: str):
+    def __init__(self, equations, params: Params, kind: str, numeric: SlotCarModel | None = None):
         self.equations = equations
         self.params = params
         self.kind = kind
+        self._numeric = numeric
 
     @classmethod
-    def of(cls, model: SlotCarModel) -> Waveforms:
-        return cls(model._eqs, model.params, model.kind)
+    def of(cls, model: SlotCarModel | Waveforms) -> Waveforms:
+        """The light model of a :class:`~nhswim.SlotCarModel` (a light model: itself)."""
+        if isinstance(model, Waveforms):
+            return model
+        return cls(model._eqs, model.params, model.kind, numeric=model)
+
+    def numeric(self) -> SlotCarModel:
+        """The compiled model at these parameters: the one this was made of, or a new one."""
+        if self._numeric is not None:
+            return self._numeric
+        return SlotCarModel._from_equations(self.params, self.equations)
 
     def phi(self, t):
         return self.params.a * np.sin(self.params.omega * np.asarray(t, float))

@@ -35,6 +35,7 @@ from nhswim.integrate._simulate import simulate
 from nhswim.integrate._stroke import SteadyState, SteadyStateAttributes, parabolic_peak
 from nhswim.model._drag import drag_force_numpy
 from nhswim.model._params import Params
+from nhswim.model._protocol import SLOT_CAR, swimmer_family
 from nhswim.model._slotcar import SlotCarModel
 from nhswim.steady._arguments import (
     build_solver,
@@ -364,8 +365,7 @@ def periodic_orbit(
     >>> coarse.periodicity_error < 1e-8  # max |X(T) - X(0)|, m/s and rad
     True
     """
-    if not isinstance(model, SlotCarModel):
-        raise TypeError(f"model must be a SlotCarModel, got {type(model).__name__}")
+    swimmer_family("model", model, (SLOT_CAR,))
     elements, degree, harmonics = check_orbit_mesh(elements, degree, harmonics, allow_large)
     solver_options = solver_options_arg("solver_options", solver_options)
     verify = flag("verify", verify)
@@ -415,9 +415,8 @@ def _cold_solve(model, prob: OrbitProblem, solver: str, options, pvec) -> _Solut
             return _solve(prob, kind, options, guess, pvec)
         except ConvergenceError:
             pass
-    if not isinstance(model, SlotCarModel):
-        model = SlotCarModel._from_equations(model.params, model.equations)
-    return _solve(prob, solver, options, _simulation_guess(model, prob), pvec)
+    guess = _simulation_guess(Waveforms.of(model).numeric(), prob)
+    return _solve(prob, solver, options, guess, pvec)
 
 
 def _simulation_guess(model: SlotCarModel, prob: OrbitProblem) -> np.ndarray:
@@ -491,10 +490,7 @@ def _make_orbit(model, prob, sol: _Solution, floquet, verify, harmonics) -> Peri
     multipliers and the defect are computed when first asked for, except
     from IDAS (``floquet="idas"``, ``verify``), which runs here.
     """
-    if isinstance(model, SlotCarModel):
-        numeric, model = model, Waveforms.of(model)
-    else:
-        numeric = None
+    model = Waveforms.of(model)
     p = model.params
     ss, fourier = _orbit_measures(model, prob, sol.w, harmonics)
     lazy: dict[str, Any] = {}
@@ -502,11 +498,8 @@ def _make_orbit(model, prob, sol: _Solution, floquet, verify, harmonics) -> Peri
         lazy["monodromy"] = sol.monodromy
     per_err = math.nan
     if floquet == "idas" or verify:
-        numeric = (
-            numeric if numeric is not None else SlotCarModel._from_equations(p, model.equations)
-        )
         X0 = prob.unpack(sol.w)[0][:, 0]
-        mult_idas, end = floquet_multipliers(numeric, X0)
+        mult_idas, end = floquet_multipliers(model.numeric(), X0)
         per_err = float(np.max(np.abs(end - X0))) if verify else math.nan
         if floquet == "idas":
             lazy["multipliers"] = mult_idas

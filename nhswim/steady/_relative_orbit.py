@@ -37,6 +37,7 @@ import pandas as pd
 from nhswim._errors import CONVERGED, ConvergenceError
 from nhswim.model._chain_model import ChainModel
 from nhswim.model._efficiency import Efficiency, stroke_efficiency
+from nhswim.model._protocol import CHAIN, swimmer_family
 from nhswim.steady._collocation import CollocationScheme
 from nhswim.steady._orbit_problem import square_system_solver
 
@@ -442,8 +443,7 @@ def chain_orbit(
     >>> np.round(np.sort(np.abs(chain.floquet_multipliers)), 6)
     array([0.326198, 0.792308])
     """
-    if not isinstance(model, ChainModel):
-        raise TypeError(f"model must be a ChainModel, got {type(model).__name__}")
+    swimmer_family("model", model, (CHAIN,))
     if int(elements) != elements or elements < 4:
         raise ValueError(f"elements = {elements!r} is out of range: must be an integer >= 4")
     if solver not in ("newton", "ipopt"):
