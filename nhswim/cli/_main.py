@@ -13,6 +13,7 @@ import re
 import sys
 from collections.abc import Sequence
 
+from nhswim.cli import _model, _steady, _validate
 from nhswim.cli._types import GridRange, Number, UsageError, _fmt, check_caps
 
 __all__ = ["main", "build_parser", "UsageError"]
@@ -63,28 +64,15 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Build the full ``nhswim`` argument parser with every subcommand.
+#: ``nhswim cfd`` in the command list when its subcommands are not registered:
+#: the help of :func:`nhswim.cfd._cli.register` (a test checks they agree).
+#: Registering them imports :mod:`nhswim.cfd`, which takes seconds, so
+#: :func:`main` does it only for ``nhswim cfd ...``.
+CFD_HELP = "2-D Navier-Stokes reference solver"
 
-    Returns
-    -------
-    argparse.ArgumentParser
-        The parser of :func:`nhswim.cli.main`; its errors are one line on
-        stderr and exit status 2.
 
-    See Also
-    --------
-    nhswim.cli.main : Parses with it and runs the subcommand.
-
-    Examples
-    --------
-    Options not given take the preset's values (Table 1 by default):
-
-    >>> from nhswim.cli import build_parser
-    >>> args = build_parser().parse_args(["simulate", "--a", "0.3", "--periods", "20"])
-    >>> args.command, args.preset, args.a, args.periods, args.samples_per_period
-    ('simulate', 'table1', 0.3, 20, 64)
-    """
+def _top_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]:
+    """The ``nhswim`` parser with ``--version`` and no subcommand yet."""
     from nhswim import __version__
 
     parser = _Parser(
@@ -98,14 +86,73 @@ def build_parser() -> argparse.ArgumentParser:
         dest="command", metavar="COMMAND", parser_class=_Parser, help="what to run"
     )
     sub.required = True
-    from nhswim.cfd._cli import register as register_cfd
-    from nhswim.cli import _model, _steady, _validate
+    return parser, sub
 
+
+def _build(cfd: bool) -> argparse.ArgumentParser:
+    """The parser with every subcommand; ``cfd``'s own only when ``cfd`` is true."""
+    parser, sub = _top_parser()
     _model.register(sub)
     _steady.register(sub)
     _validate.register(sub)
-    register_cfd(sub)
+    if cfd:
+        from nhswim.cfd._cli import register as register_cfd
+
+        register_cfd(sub)
+    else:
+        sub.add_parser("cfd", help=CFD_HELP, add_help=False)
     return parser
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the full ``nhswim`` argument parser with every subcommand.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser of :func:`nhswim.cli.main`; its errors are one line on
+        stderr and exit status 2.
+
+    See Also
+    --------
+    nhswim.cli.main : Parses with it and runs the subcommand.
+
+    Notes
+    -----
+    The ``cfd`` subcommands are registered too, which imports
+    :mod:`nhswim.cfd`; :func:`~nhswim.cli.main` builds them only for
+    ``nhswim cfd ...``, so that the other commands start fast.
+
+    Examples
+    --------
+    Options not given take the preset's values (Table 1 by default):
+
+    >>> from nhswim.cli import build_parser
+    >>> args = build_parser().parse_args(["simulate", "--a", "0.3", "--periods", "20"])
+    >>> args.command, args.preset, args.a, args.periods, args.samples_per_period
+    ('simulate', 'table1', 0.3, 20, 64)
+    """
+    return _build(cfd=True)
+
+
+def _command(argv: Sequence[str]) -> str | None:
+    """The subcommand named in ``argv`` (the first word that is not an option), if any.
+
+    ``nhswim`` itself has no option that takes a value (``-h``, ``--version``).
+    """
+    for i, word in enumerate(argv):
+        if word == "--":
+            return argv[i + 1] if i + 1 < len(argv) else None
+        if not word.startswith("-"):
+            return word
+    return None
+
+
+def _parser_for(argv: Sequence[str]) -> argparse.ArgumentParser:
+    """The parser ``main`` needs for ``argv``: as little as answers it."""
+    if argv and argv[0] == "--version":  # the version action runs before anything else
+        return _top_parser()[0]
+    return _build(cfd=_command(argv) == "cfd")
 
 
 def _prog(args: argparse.Namespace) -> str:
@@ -161,9 +208,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     from nhswim._provenance import set_command
 
-    set_command(sys.argv[1:] if argv is None else list(argv))
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    words = sys.argv[1:] if argv is None else list(argv)
+    set_command(words)
+    parser = _parser_for(words)
+    args = parser.parse_args(words)
     check_caps(parser, args)
     prog = _prog(args)
     try:

@@ -8,7 +8,16 @@ import math
 import sys
 from pathlib import Path
 
-from nhswim.cli._swimmer import add_swimmer_option, write_json
+from nhswim._bounds import MAX_PERIODS, MAX_SAMPLES
+from nhswim.cli import _swimmer
+from nhswim.cli._options import (
+    add_json_option,
+    add_model_options,
+    add_swimmer_option,
+    model_from,
+    simulate_document,
+    write_json,
+)
 from nhswim.cli._types import (
     MACHINE,
     Number,
@@ -18,17 +27,8 @@ from nhswim.cli._types import (
     check_output_file,
     write_atomic,
 )
-from nhswim.integrate._arguments import MAX_PERIODS, MAX_SAMPLES
-from nhswim.model._params import _RANGES, Params
 
-__all__ = ["add_json_option", "add_model_options", "model_from", "param_type", "register"]
-
-PRESETS = {"table1": Params.table1, "cfd-matched": Params.cfd_matched}
-
-
-#: Largest value of a parameter option (SI units): far beyond any swimmer the
-#: model describes, and small enough that squares and products stay finite.
-PARAM_MAX = 1e6
+__all__ = ["check_simulate_args", "initial_item", "register", "run_simulate"]
 
 #: Size caps of ``simulate`` (a 2-core, 24 GiB machine): strokes, samples per
 #: stroke and their product (output rows; ~8 float64 columns and copies). The
@@ -137,53 +137,6 @@ def _output_options(p) -> None:
     add_json_option(p)
 
 
-def add_json_option(p) -> None:
-    """``--json``, the same wording in every subcommand."""
-    p.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
-
-
-def param_type(name: str) -> Number:
-    """The checked type of the parameter option ``--name`` (the ranges of :class:`Params`)."""
-    lo, incl, hi, _unit, _meaning = _RANGES[name]
-    return Number(float, lo, min(hi, PARAM_MAX), lo_open=not incl, hi_open=hi <= PARAM_MAX)
-
-
-def add_model_options(p, skip: tuple[str, ...] = ()) -> None:
-    """Add ``--preset``, one option per :class:`Params` field and ``--model``."""
-    p.add_argument(
-        "--preset",
-        choices=sorted(PRESETS),
-        default="table1",
-        help="parameter set that supplies every parameter not given",
-    )
-    params = p.add_argument_group("parameters (SI units; defaults from --preset)")
-    for name, (_lo, _incl, _hi, unit, meaning) in _RANGES.items():
-        if name not in skip:
-            params.add_argument(
-                f"--{name}", type=param_type(name), default=None, metavar="X",
-                help=f"{meaning} [{unit}]",
-            )  # fmt: skip
-    p.add_argument(
-        "--model",
-        choices=("full", "cubic"),
-        default="full",
-        help="full nonlinear equations or their cubic truncation",
-    )
-
-
-def model_from(args):
-    """The :class:`~nhswim.SlotCarModel` the options describe."""
-    from nhswim.model import SlotCarModel
-
-    model = SlotCarModel(_params_from(args))
-    return model.truncated() if args.model == "cubic" else model
-
-
-def _params_from(args) -> Params:
-    given = {k: getattr(args, k) for k in _RANGES if getattr(args, k, None) is not None}
-    return PRESETS[args.preset](**given)
-
-
 _FOLDER_FILES = ("simulation.csv", "summary.json", "overview.png")
 
 
@@ -221,8 +174,6 @@ def run_simulate(args) -> int:
 
     check_simulate_args(args)
     if args.swimmer is not None:  # chain swimmers
-        from nhswim.cli import _swimmer
-
         return _swimmer.run_simulate(args)
     model = model_from(args)
     res = simulate(
@@ -250,28 +201,6 @@ def run_simulate(args) -> int:
     else:
         _print_summary(res, args)
     return 0
-
-
-def simulate_document(summary: dict, args, parameters: dict) -> dict:
-    """``simulate``'s summary in the documented JSON layout (:mod:`nhswim._provenance`)."""
-    from nhswim._provenance import describe
-
-    settings = {
-        "integrator": "SUNDIALS IDAS",
-        "rtol": args.rtol,
-        "atol": args.atol,
-        "steady_tol": args.steady_tol,
-        "periods": args.periods,
-        "samples_per_period": args.samples_per_period,
-        "v0": args.v0,
-        "theta0": args.theta0,
-        "initial": dict(args.initial or ()),
-        "model": args.model,
-        "swimmer": args.swimmer,
-    }
-    # the screen shows the head angle's amplitude and phase in degrees
-    return describe(summary, parameters=parameters, settings=settings,
-                    screen_deg=("theta_amplitude", "theta_phase"))  # fmt: skip
 
 
 def _write_csv(res, path: Path) -> None:

@@ -4,15 +4,24 @@ from __future__ import annotations
 
 import inspect
 import json
+import math
 import os
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
-
+from nhswim._bounds import MAX_COLLOCATION_POINTS
 from nhswim._provenance import describe
-from nhswim.cli._model import PARAM_MAX, add_json_option, add_model_options, model_from, param_type
-from nhswim.cli._swimmer import add_swimmer_option
+from nhswim.cli import _swimmer
+from nhswim.cli._options import (
+    PARAM_MAX,
+    add_json_option,
+    add_model_options,
+    add_swimmer_option,
+    model_from,
+    orbit_settings,
+    param_type,
+)
 from nhswim.cli._types import (
     MACHINE,
     GridRange,
@@ -23,7 +32,9 @@ from nhswim.cli._types import (
     check_parquet,
     write_atomic,
 )
-from nhswim.steady._arguments import MAX_COLLOCATION_POINTS
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["register"]
 
@@ -150,7 +161,7 @@ def _add_sweep(subparsers) -> None:
         action=GridRange,
         value=param_type("omega"),
         count=count,
-        default=(np.pi, 4 * np.pi, 40),
+        default=(math.pi, 4 * math.pi, 40),
         help="frequencies: N values from START to STOP [rad/s]",
     )
     s.add_argument(
@@ -199,6 +210,8 @@ def _add_calibrate(subparsers) -> None:
 
 
 def _grid(spec) -> np.ndarray:
+    import numpy as np
+
     start, stop, n = spec  # checked by GridRange
     return np.linspace(start, stop, int(n))
 
@@ -209,8 +222,6 @@ def run_periodic(args) -> int:
     _check_mesh(args)
     check_output_file(args.out, "--out", (".csv",))
     if args.swimmer is not None:  # chain swimmers
-        from nhswim.cli import _swimmer
-
         return _swimmer.run_periodic(args)
     model = model_from(args)
     orbit = periodic_orbit(
@@ -248,24 +259,6 @@ def run_periodic(args) -> int:
         f"IDAS periodicity check {orbit.periodicity_error:.1e}"
     )
     return 0
-
-
-def orbit_settings(args, **extra) -> dict:
-    """The numerical settings of a collocation solve (``periodic``, ``sweep``)."""
-    from nhswim.steady._orbit_problem import ORBIT_TOL
-
-    return {
-        "method": "direct collocation, one stroke, periodic",
-        "elements": args.elements,
-        "degree": args.degree,
-        "scheme": args.scheme,
-        "solver": getattr(args, "solver", "newton"),
-        "newton_abstol": ORBIT_TOL,
-        "floquet": "collocation monodromy",
-        "model": args.model,
-        "swimmer": args.swimmer,
-        **extra,
-    }
 
 
 def run_hb(args) -> int:
@@ -337,8 +330,6 @@ def run_sweep(args) -> int:
     check_output_file(args.out, "--out", (".csv", ".parquet"))
     check_parquet(args.out, "--out")
     if args.swimmer is not None:  # chain swimmers
-        from nhswim.cli import _swimmer
-
         return _swimmer.run_sweep(args, a, omega)
     args.a, args.omega = float(a[0]), float(omega[0])
     model = model_from(args)

@@ -11,35 +11,26 @@ from __future__ import annotations
 
 import json
 import sys
+from typing import TYPE_CHECKING
 
-import numpy as np
-
+from nhswim.cli._options import orbit_settings, params_from, simulate_document, write_json
 from nhswim.cli._types import write_atomic
 from nhswim.model._params import _RANGES
 
-__all__ = ["add_swimmer_option", "chain_model_from", "run_periodic", "run_simulate", "run_sweep"]
+if TYPE_CHECKING:
+    import numpy as np
+
+__all__ = ["chain_model_from", "run_periodic", "run_simulate", "run_sweep"]
 
 _OVERRIDES = ("a", "omega", "drag")
 
 
-def add_swimmer_option(p) -> None:
-    """Add ``--swimmer`` (and ``--initial``) to a subcommand."""
-    p.add_argument(
-        "--swimmer",
-        default=None,
-        metavar="NAME|FILE",
-        help="a chain swimmer: built-in slotcar, sleigh or three-link, or a TOML swimmer file "
-        "(default: the slot car of the parameter options)",
-    )
-
-
 def chain_model_from(args, skip: tuple[str, ...] = ()):
     """The :class:`~nhswim.model.ChainModel` of ``--swimmer`` and the overrides."""
-    from nhswim.cli._model import _params_from
     from nhswim.model import ChainModel, load_swimmer, slot_car_spec
 
     if args.swimmer == "slotcar":
-        spec = slot_car_spec(_params_from(args))
+        spec = slot_car_spec(params_from(args))
     else:
         spec = load_swimmer(args.swimmer)
         bad = [
@@ -81,15 +72,8 @@ def _parameters(args, model) -> dict:
     out.update({k: getattr(args, k) for k in _OVERRIDES if getattr(args, k, None) is not None})
     out["gait"] = dict(zip(model.gait_names, map(float, model.gait), strict=True))
     if args.swimmer == "slotcar":
-        from nhswim.cli._model import _params_from
-
-        out.update(_params_from(args).as_dict())
+        out.update(params_from(args).as_dict())
     return out
-
-
-def write_json(obj, path) -> None:
-    """Write ``obj`` as indented JSON to ``path`` (atomically)."""
-    write_atomic(path, lambda tmp: tmp.write_text(json.dumps(obj, indent=2) + "\n"))
 
 
 def _dump(obj) -> None:
@@ -119,8 +103,6 @@ def run_simulate(args) -> int:
         steady_tol=args.steady_tol,
         initial=_initial(args, model),
     )
-    from nhswim.cli._model import simulate_document
-
     summary = simulate_document(res.summary(), args, _parameters(args, model))
     for path in (args.out, args.out_dir and args.out_dir / "simulation.csv"):
         if path:
@@ -158,7 +140,6 @@ def run_periodic(args) -> int:
         solver="ipopt" if args.solver == "ipopt" else "newton",
     )
     from nhswim._provenance import describe
-    from nhswim.cli._steady import orbit_settings
 
     summary = describe(
         orbit.summary(), parameters=_parameters(args, model), settings=orbit_settings(args)
@@ -224,7 +205,6 @@ def run_sweep(args, a: np.ndarray, omega: np.ndarray) -> int:
         write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False))
     if args.json:
         from nhswim._provenance import describe
-        from nhswim.cli._steady import orbit_settings
 
         settings = orbit_settings(
             args,

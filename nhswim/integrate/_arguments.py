@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from nhswim._bounds import MAX_PERIODS, MAX_SAMPLES
 from nhswim._checks import check_size, finite_real, integer, real_number, short_repr
 from nhswim.integrate._options import IDASOptions
 
@@ -25,16 +26,6 @@ __all__ = [
     "output_times",
 ]
 
-#: Most strokes of a run without ``allow_large=True`` (the bound of the
-#: command line's ``simulate``). IDAS takes about 1 ms a stroke for the slot
-#: car (measured: 100 strokes of 64 samples in 0.1 s), so the bound is a run
-#: of about two minutes.
-MAX_PERIODS = 100_000
-#: Most regular output samples (``periods * samples_per_period``) of a run
-#: without ``allow_large=True`` (the bound of the command line's
-#: ``simulate``): about 200 bytes a sample (the states, the output frame and
-#: the steady-state analysis' copies), so about 4 GB.
-MAX_SAMPLES = 20_000_000
 #: Estimated cost of a stroke (s) and of an output sample (bytes).
 _SECONDS_PER_STROKE = 1e-3
 _BYTES_PER_SAMPLE = 200

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from nhswim._bounds import MAX_COLLOCATION_POINTS, MAX_HB_SIZE
 from nhswim._checks import check_size, finite_real, integer, real_number, short_repr
 from nhswim._errors import SolverOptionError
 
@@ -35,20 +36,6 @@ __all__ = [
     "build_solver",
     "positive_tolerance",
 ]
-
-#: Most collocation points per stroke (``elements * degree``) of
-#: :func:`~nhswim.periodic_orbit` without ``allow_large=True`` (the bound of
-#: the command line's ``periodic``). Newton's solve time grows about as the
-#: square of the mesh (measured, degree 4: 800 elements 3.3 s, 2000 elements
-#: 19 s), so the bound is about 30 s.
-MAX_COLLOCATION_POINTS = 10_000
-#: Most ``harmonics * samples`` of :func:`~nhswim.harmonic_balance` without
-#: ``allow_large=True``: 50 harmonics with the full model's default 800
-#: samples (the command line's ``hb`` bound). The time grows about as
-#: ``(H N)^1.2`` (measured, full model with the default samples: H = 16,
-#: N = 256 in 11 s; H = 32, N = 512 in 57 s), so the bound is about three
-#: minutes.
-MAX_HB_SIZE = 40_000
 
 
 def check_orbit_mesh(elements: Any, degree: Any, harmonics: Any, allow_large: Any):
