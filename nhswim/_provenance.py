@@ -22,7 +22,6 @@ Every JSON document the package writes for a reader (``summary.json`` of
 from __future__ import annotations
 
 import datetime
-import importlib.metadata
 import platform
 import sys
 from collections.abc import Iterable, Mapping, Sequence
@@ -111,6 +110,10 @@ def set_command(argv: Sequence[str] | None) -> None:
 
 
 def _version(dist: str) -> str | None:
+    # imported here: importlib.metadata (email, zipfile, csv...) costs tens of
+    # milliseconds, and the command line imports this module for every command
+    import importlib.metadata
+
     try:
         return importlib.metadata.version(dist)
     except importlib.metadata.PackageNotFoundError:
