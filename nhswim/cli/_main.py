@@ -13,7 +13,6 @@ import re
 import sys
 from collections.abc import Sequence
 
-from nhswim.cli import _model, _steady, _validate
 from nhswim.cli._types import GridRange, Number, UsageError, _fmt, check_caps
 
 __all__ = ["main", "build_parser", "UsageError"]
@@ -91,6 +90,9 @@ def _top_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]:
 
 def _build(cfd: bool) -> argparse.ArgumentParser:
     """The parser with every subcommand; ``cfd``'s own only when ``cfd`` is true."""
+    # imported here, not with this module: ``nhswim --version`` needs none of them
+    from nhswim.cli import _model, _steady, _validate
+
     parser, sub = _top_parser()
     _model.register(sub)
     _steady.register(sub)
