@@ -1,9 +1,9 @@
-"""The parser of the low-order subcommands is built without the solvers' libraries.
+"""The command line's parser is built without the solvers' libraries.
 
 Each check runs in a fresh interpreter and reads its ``sys.modules``: the
 subcommands of :mod:`nhswim.cli` (``_model``, ``_steady``, ``_validate``)
-register their options from light modules only, the heavy imports happen
-inside the command handlers.
+and of ``nhswim cfd`` register their options from light modules only, the
+heavy imports happen inside the command handlers.
 """
 
 from __future__ import annotations
@@ -19,7 +19,15 @@ import pytest
 import nhswim
 
 #: What building the parser must not import.
-HEAVY = ("casadi", "scipy", "pandas", "matplotlib", "numpy", "nhswim.cfd")
+HEAVY = (
+    "casadi",
+    "scipy",
+    "pandas",
+    "matplotlib",
+    "numpy",
+    "nhswim.cfd.flow.solver",
+    "nhswim.cfd.runs.cases",
+)
 
 
 def _loaded_after(code: str) -> list[str]:
@@ -49,7 +57,15 @@ def test_registering_the_low_order_subcommands_imports_no_solver():
 
 
 @pytest.mark.parametrize(
-    "argv", [["--version"], ["--help"], ["simulate", "--help"], ["sweep", "--help"]]
+    "argv",
+    [
+        ["--version"],
+        ["--help"],
+        ["simulate", "--help"],
+        ["sweep", "--help"],
+        ["cfd", "--help"],
+        ["cfd", "run", "--help"],
+    ],
 )
 def test_main_answers_help_and_version_without_the_solvers(argv):
     code = (
@@ -64,15 +80,11 @@ def test_main_answers_help_and_version_without_the_solvers(argv):
     assert _loaded_after(code) == []
 
 
-def test_the_cfd_entry_of_the_command_list_is_the_cfd_subcommand():
-    """``main`` lists ``cfd`` without registering it; the text is the real one's."""
-    from nhswim.cli import build_parser
-    from nhswim.cli._main import CFD_HELP, _build
-
-    def entries(parser):
-        sub = parser._subparsers._group_actions[0]
-        return [(a.dest, a.help) for a in sub._choices_actions]
-
-    full, light = entries(build_parser()), entries(_build(cfd=False))
-    assert light == full
-    assert ("cfd", CFD_HELP) in light
+def test_the_full_parser_imports_no_solver():
+    code = (
+        "import nhswim.cli\n"
+        "parser = nhswim.cli.build_parser()\n"
+        "sub = parser._subparsers._group_actions[0]\n"
+        "assert 'cfd' in sub.choices and 'simulate' in sub.choices, sorted(sub.choices)\n"
+    )
+    assert _loaded_after(code) == []

@@ -63,13 +63,6 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
 
 
-#: ``nhswim cfd`` in the command list when its subcommands are not registered:
-#: the help of :func:`nhswim.cfd._cli.register` (a test checks they agree).
-#: Registering them imports :mod:`nhswim.cfd`, which takes seconds, so
-#: :func:`main` does it only for ``nhswim cfd ...``.
-CFD_HELP = "2-D Navier-Stokes reference solver"
-
-
 def _top_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]:
     """The ``nhswim`` parser with ``--version`` and no subcommand yet."""
     from nhswim import __version__
@@ -88,21 +81,17 @@ def _top_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]:
     return parser, sub
 
 
-def _build(cfd: bool) -> argparse.ArgumentParser:
-    """The parser with every subcommand; ``cfd``'s own only when ``cfd`` is true."""
+def _build() -> argparse.ArgumentParser:
+    """The parser with every subcommand."""
     # imported here, not with this module: ``nhswim --version`` needs none of them
+    from nhswim.cfd._cli import register as register_cfd
     from nhswim.cli import _model, _steady, _validate
 
     parser, sub = _top_parser()
     _model.register(sub)
     _steady.register(sub)
     _validate.register(sub)
-    if cfd:
-        from nhswim.cfd._cli import register as register_cfd
-
-        register_cfd(sub)
-    else:
-        sub.add_parser("cfd", help=CFD_HELP, add_help=False)
+    register_cfd(sub)
     return parser
 
 
@@ -121,9 +110,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     Notes
     -----
-    The ``cfd`` subcommands are registered too, which imports
-    :mod:`nhswim.cfd`; :func:`~nhswim.cli.main` builds them only for
-    ``nhswim cfd ...``, so that the other commands start fast.
+    Building it imports none of the solvers nor CasADi, SciPy, pandas or
+    Matplotlib: the subcommands import what they run when they run.
 
     Examples
     --------
@@ -134,27 +122,14 @@ def build_parser() -> argparse.ArgumentParser:
     >>> args.command, args.preset, args.a, args.periods, args.samples_per_period
     ('simulate', 'table1', 0.3, 20, 64)
     """
-    return _build(cfd=True)
-
-
-def _command(argv: Sequence[str]) -> str | None:
-    """The subcommand named in ``argv`` (the first word that is not an option), if any.
-
-    ``nhswim`` itself has no option that takes a value (``-h``, ``--version``).
-    """
-    for i, word in enumerate(argv):
-        if word == "--":
-            return argv[i + 1] if i + 1 < len(argv) else None
-        if not word.startswith("-"):
-            return word
-    return None
+    return _build()
 
 
 def _parser_for(argv: Sequence[str]) -> argparse.ArgumentParser:
     """The parser ``main`` needs for ``argv``: as little as answers it."""
     if argv and argv[0] == "--version":  # the version action runs before anything else
         return _top_parser()[0]
-    return _build(cfd=_command(argv) == "cfd")
+    return _build()
 
 
 def _prog(args: argparse.Namespace) -> str:
