@@ -156,6 +156,8 @@ _EXPORTS: dict[str, str] = {
     "resume": "nhswim.cfd.runs.run",
     "run_case": "nhswim.cfd.runs.run",
     "run_status": "nhswim.cfd.runs.run",
+    # runs.stepper
+    "Stepper": "nhswim.cfd.runs.stepper",
     # runs._snapshots
     "write_snapshot": "nhswim.cfd.runs._snapshots",
     # runs.table

@@ -335,8 +335,7 @@ def bench_ib(
     ib.update = timed(ib.update, "fractions")  # called by the hook, once per step
     solver.body_force = timed(ib, "hook")
     # the loads are computed by the flow driver after each flow step
-    name = "_load" if hasattr(flow, "_load") else "_record"
-    setattr(flow, name, timed(getattr(flow, name), "loads"))
+    flow._load = timed(flow._load, "loads")
     for _ in range(2):  # factorisation, then the AB2 path
         bare.step(s_bare, dt)
         case.step(s, dt)

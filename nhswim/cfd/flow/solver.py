@@ -187,6 +187,7 @@ class Solver:
     nhswim.cfd.set_backend : NumPy or compiled kernels for new solvers.
     nhswim.cfd.build_case : Builds a solver and its state from a case.
     nhswim.cfd.CFDBlowUp : Raised by ``step`` when the flow blows up.
+    nhswim.cfd.Stepper : The contract it implements for the run loop.
 
     Examples
     --------
@@ -591,3 +592,40 @@ class Solver:
             "courant": float(cmax),
             "max_speed": float(np.sqrt(sp2.max())),
         }
+
+    # ---- the stepper contract (nhswim.cfd.runs.stepper.Stepper) ---------------------
+    # A bare solver is its own flow, carries nothing beyond the FlowState, runs to
+    # t_end and has no bodies or outputs of its own.
+    @property
+    def solver(self) -> Solver:
+        """The flow solver underneath: the solver itself."""
+        return self
+
+    def state_dict(self) -> dict:
+        """Checkpoint state beyond the ``FlowState``: none, an empty dict."""
+        return {}
+
+    def load_state(self, d: dict) -> None:
+        """Restore :meth:`state_dict` (nothing); a non-empty ``d`` raises ValueError."""
+        if d:
+            raise ValueError(f"Solver carries no state beyond the flow state, got {sorted(d)}")
+
+    def finished(self, s: FlowState) -> bool:
+        """False: a flow without a stopping rule runs to ``t_end``."""
+        return False
+
+    def swim_status(self) -> dict | None:
+        """None: a bare flow does not swim."""
+        return None
+
+    def progress_text(self) -> str:
+        """Empty: the progress bar shows the time only."""
+        return ""
+
+    def solid_fraction(self, t: float) -> np.ndarray | None:
+        """None: no immersed bodies."""
+        return None
+
+    def finalize(self, folder: object, series: object) -> dict | None:
+        """None: no outputs beyond the run folder's own."""
+        return None

@@ -59,11 +59,13 @@ import math
 
 import numpy as np
 
+from nhswim.cfd.flow.boundary import BoundaryConditions
+from nhswim.cfd.flow.grid import Grid
 from nhswim.cfd.flow.solver import FlowState, Solver
 from nhswim.cfd.immersed.coupling import ImmersedFlow, make_coupling
-from nhswim.cfd.immersed.ibm import BodyLoad
 from nhswim.cfd.immersed.motion import DOFS, FreeMotion, Kinematics, Motion, PrescribedMotion
 from nhswim.cfd.immersed.shapes import Body, shape_from_dict
+from nhswim.cfd.runs.stepper import Stepper
 
 __all__ = [
     "MOTION_KINDS",
@@ -549,12 +551,13 @@ def body_from_config(d: dict) -> Body:
     return Body(shape_from_dict(d["shape"]), motion_from_config(d["motion"]), name=d["name"])
 
 
-class ImmersedCase:
+class ImmersedCase(Stepper):
     """A solver stepped through :class:`~nhswim.cfd.immersed.coupling.ImmersedFlow`.
 
-    It has the stepping interface of :class:`~nhswim.cfd.flow.solver.Solver`
-    (``step``, ``choose_dt``, ``diagnostics``, ``grid``, ``bc``); any other
-    attribute is the solver's.
+    A :class:`~nhswim.cfd.Stepper` built from body descriptions: it steps
+    like its :class:`~nhswim.cfd.ImmersedFlow`, adds the force coefficients
+    and the placement of the bodies to the diagnostics, and carries the body
+    state in checkpoints.  The flow solver is :attr:`solver`.
 
     Parameters
     ----------
@@ -572,6 +575,7 @@ class ImmersedCase:
     nhswim.cfd.build_case : Returns one for a case with bodies.
     nhswim.cfd.ImmersedFlow : The stepper inside.
     nhswim.cfd.bodies_config, nhswim.cfd.coupling_config : Its descriptions.
+    nhswim.cfd.Stepper : The contract it implements for the run loop.
 
     Examples
     --------
@@ -604,7 +608,7 @@ class ImmersedCase:
     def __init__(
         self, solver: Solver, bodies: list[dict], *, coupling=None, width: float = 1.0
     ) -> None:
-        self.solver = solver
+        self._solver = solver
         self.specs = bodies_config(bodies)
         self.flow = ImmersedFlow(
             solver,
@@ -613,10 +617,20 @@ class ImmersedCase:
             width=width,
         )
 
-    def __getattr__(self, name: str):
-        if name in ("solver", "flow", "specs"):  # not yet set: avoid recursion
-            raise AttributeError(name)
-        return getattr(self.solver, name)
+    @property
+    def solver(self) -> Solver:
+        """The flow solver (its body-force hook is the immersed boundary)."""
+        return self._solver
+
+    @property
+    def grid(self) -> Grid:
+        """The solver's grid."""
+        return self._solver.grid
+
+    @property
+    def bc(self) -> BoundaryConditions:
+        """The solver's boundary conditions."""
+        return self._solver.bc
 
     @property
     def bodies(self) -> list[Body]:
@@ -674,42 +688,14 @@ class ImmersedCase:
 
     # ---- checkpoints -------------------------------------------------------------
     def state_dict(self) -> dict:
-        """Body state a bit-identical restart needs, as plain numbers.
+        """Body state a bit-identical restart needs (:meth:`ImmersedFlow.state_dict`).
 
         ``loads``: the last load of every body (the explicit coupling uses
         it for the next step); ``free``: :meth:`FreeMotion.state_dict` of
         every free body; ``iterations``: coupling iterations of the last step.
         """
-        loads = {
-            n: {"fx": ld.fx, "fy": ld.fy, "moment": ld.moment, "about": list(ld.about), "t": ld.t}
-            for n, ld in self.flow.loads.items()
-        }
-        free = {
-            b.name: b.motion.state_dict() for b in self.bodies if isinstance(b.motion, FreeMotion)
-        }
-        return {"loads": loads, "free": free, "iterations": int(self.flow.iterations)}
+        return self.flow.state_dict()
 
     def load_state(self, d: dict) -> None:
-        """Restore what :meth:`state_dict` wrote."""
-        names = {b.name for b in self.bodies}
-        if set(d.get("loads", {})) - names or set(d.get("free", {})) - names:
-            raise ValueError(
-                f"checkpoint body state names {sorted(d.get('loads', {}))} do not "
-                f"match the case's bodies {sorted(names)}"
-            )
-        self.flow.loads = {
-            n: BodyLoad(
-                float(v["fx"]),
-                float(v["fy"]),
-                float(v["moment"]),
-                (float(v["about"][0]), float(v["about"][1])),
-                float(v["t"]),
-            )
-            for n, v in d.get("loads", {}).items()
-        }
-        for b in self.bodies:
-            if isinstance(b.motion, FreeMotion):
-                if b.name not in d.get("free", {}):
-                    raise ValueError(f"checkpoint has no state of free body {b.name!r}")
-                b.motion.load_state(d["free"][b.name])
-        self.flow.iterations = int(d.get("iterations", 0))
+        """Restore what :meth:`state_dict` wrote (:meth:`ImmersedFlow.load_state`)."""
+        self.flow.load_state(d)

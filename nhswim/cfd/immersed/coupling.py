@@ -63,10 +63,13 @@ import math
 import numpy as np
 
 from nhswim.cfd.errors import CFDError
+from nhswim.cfd.flow.boundary import BoundaryConditions
+from nhswim.cfd.flow.grid import Grid
 from nhswim.cfd.flow.solver import FlowState, Solver
 from nhswim.cfd.immersed.ibm import BodyLoad, ImmersedBoundary
 from nhswim.cfd.immersed.motion import FreeMotion
 from nhswim.cfd.immersed.shapes import Body
+from nhswim.cfd.runs.stepper import Stepper
 
 __all__ = [
     "ImmersedFlow",
@@ -389,8 +392,12 @@ def make_coupling(spec: dict | str | None):
     raise ValueError(f"coupling = {spec!r} is not one of {COUPLINGS}")
 
 
-class ImmersedFlow:
+class ImmersedFlow(Stepper):
     """A flow solver with immersed rigid bodies.
+
+    A :class:`~nhswim.cfd.Stepper`: the run loop drives it like a bare solver,
+    with the bodies' loads in its diagnostics and their state in its
+    checkpoints.
 
     Parameters
     ----------
@@ -409,6 +416,8 @@ class ImmersedFlow:
 
     Attributes
     ----------
+    solver : Solver
+        The flow solver (also its ``grid`` and ``bc``).
     ib : ImmersedBoundary
         The forcing.
     loads : dict
@@ -424,6 +433,7 @@ class ImmersedFlow:
     nhswim.cfd.ExplicitCoupling, nhswim.cfd.SubIterations : Schemes for free bodies.
     nhswim.cfd.ControlVolume : The same loads from a momentum balance.
     nhswim.cfd.ImmersedCase : The case-file form of a flow with bodies.
+    nhswim.cfd.Stepper : The contract it implements for the run loop.
 
     Examples
     --------
@@ -464,7 +474,7 @@ class ImmersedFlow:
         if interior not in INTERIOR:
             raise ValueError(f"interior = {interior!r} is not one of {INTERIOR}")
         self.coupling = make_coupling(coupling)
-        self.solver = solver
+        self._solver = solver
         self.bodies: list[Body] = list(bodies)
         self.ib = ImmersedBoundary(solver.grid, self.bodies, width=width)
         solver.body_force = self.ib
@@ -472,6 +482,22 @@ class ImmersedFlow:
         self.loads: dict[str, BodyLoad] = {}
         self.iterations = 0
         self._free = [b for b in self.bodies if isinstance(b.motion, FreeMotion)]
+
+    # ---- the flow underneath ---------------------------------------------------
+    @property
+    def solver(self) -> Solver:
+        """The flow solver (its body-force hook is the immersed boundary)."""
+        return self._solver
+
+    @property
+    def grid(self) -> Grid:
+        """The solver's grid."""
+        return self._solver.grid
+
+    @property
+    def bc(self) -> BoundaryConditions:
+        """The solver's boundary conditions."""
+        return self._solver.bc
 
     # ---- time step ------------------------------------------------------------
     def body_speed(self, t: float) -> float:
@@ -654,3 +680,79 @@ class ImmersedFlow:
             if callback is not None:
                 callback(s)
         return s
+
+    # ---- diagnostics and bodies -------------------------------------------------
+    def diagnostics(self, s: FlowState) -> dict[str, float]:
+        """The solver's diagnostics plus the last load of every body.
+
+        For each body ``<name>``: ``<name>_fx``, ``<name>_fy`` (force,
+        ``L^3/T^2`` per unit density and depth) and ``<name>_moment`` (about
+        its pivot, ``L^4/T^2``) of the step that ended at ``s.t`` (NaN before
+        the first step); with free bodies, ``coupling_iterations``.
+        """
+        out = self._solver.diagnostics(s)
+        for b in self.bodies:
+            load = self.loads.get(b.name)
+            f = load.vector if load is not None and load.t == s.t else (math.nan,) * 3
+            out[f"{b.name}_fx"], out[f"{b.name}_fy"], out[f"{b.name}_moment"] = (
+                float(v) for v in f
+            )
+        if self._free:
+            out["coupling_iterations"] = int(self.iterations)
+        return out
+
+    def solid_fraction(self, t: float) -> np.ndarray:
+        """Solid fraction of all bodies at time ``t``, averaged to cell centres.
+
+        The mean of the fractions on the four faces of each cell, shape
+        ``(nx, ny)``; between 0 (fluid) and 1 (solid).
+        """
+        return self.ib.cell_fraction(t)
+
+    # ---- checkpoints ---------------------------------------------------------------
+    def state_dict(self) -> dict:
+        """Body state a bit-identical restart needs, as plain numbers.
+
+        ``loads``: the last load of every body (the explicit coupling uses
+        it for the next step); ``free``: :meth:`FreeMotion.state_dict` of
+        every free body; ``iterations``: coupling iterations of the last step.
+        """
+        loads = {
+            n: {"fx": ld.fx, "fy": ld.fy, "moment": ld.moment, "about": list(ld.about), "t": ld.t}
+            for n, ld in self.loads.items()
+        }
+        free = {b.name: b.motion.state_dict() for b in self._free}
+        return {"loads": loads, "free": free, "iterations": int(self.iterations)}
+
+    def load_state(self, d: dict) -> None:
+        """Restore what :meth:`state_dict` wrote.
+
+        Raises
+        ------
+        ValueError
+            If ``d`` names bodies that the flow does not have, or lacks the
+            state of one of its free bodies.
+        """
+        names = {b.name for b in self.bodies}
+        if set(d.get("loads", {})) - names or set(d.get("free", {})) - names:
+            raise ValueError(
+                f"checkpoint body state names {sorted(d.get('loads', {}))} do not "
+                f"match the case's bodies {sorted(names)}"
+            )
+        loads = {
+            n: BodyLoad(
+                float(v["fx"]),
+                float(v["fy"]),
+                float(v["moment"]),
+                (float(v["about"][0]), float(v["about"][1])),
+                float(v["t"]),
+            )
+            for n, v in d.get("loads", {}).items()
+        }
+        for b in self._free:
+            if b.name not in d.get("free", {}):
+                raise ValueError(f"checkpoint has no state of free body {b.name!r}")
+        for b in self._free:
+            b.motion.load_state(d["free"][b.name])
+        self.loads = loads
+        self.iterations = int(d.get("iterations", 0))

@@ -43,6 +43,9 @@ from pathlib import Path
 import numpy as np
 from scipy.io import netcdf_file
 
+from nhswim.cfd.flow.solver import FlowState
+from nhswim.cfd.runs.stepper import Stepper
+
 __all__ = ["write_snapshot", "CONVENTIONS"]
 
 #: The CF version the snapshots follow.
@@ -92,26 +95,27 @@ def _source() -> str:
     return f"nhswim {__version__} (nhswim.cfd)"
 
 
-def _cell_centre_fields(solver, s) -> list[tuple[str, np.ndarray]]:
+def _cell_centre_fields(solver: Stepper, s: FlowState) -> list[tuple[str, np.ndarray]]:
     """The data variables as ``(name, array of shape (nx, ny))``."""
     uc = 0.5 * (s.u[1:] + s.u[:-1])
     vc = 0.5 * (s.v[:, 1:] + s.v[:, :-1])
     up, vp = solver.bc.pad_u(s.u), solver.bc.pad_v(s.v)
-    m = solver.m
+    m = solver.solver.m
     dudy = (up[1:-1, 1:] - up[1:-1, :-1]) * m.inv_hy  # corners (x faces, y faces)
     dvdx = (vp[1:, 1:-1] - vp[:-1, 1:-1]) * m.inv_hx
     w = dvdx - dudy
     wc = 0.25 * (w[1:, 1:] + w[:-1, 1:] + w[1:, :-1] + w[:-1, :-1])
     fields = [("u", uc), ("v", vc), ("p", s.p), ("vorticity", wc)]
-    if hasattr(solver, "solid_fraction"):
-        fields.append(("solid_fraction", solver.solid_fraction(s.t)))
+    chi = solver.solid_fraction(s.t)
+    if chi is not None:  # immersed bodies
+        fields.append(("solid_fraction", chi))
     return fields
 
 
 def write_snapshot(
     path: str | os.PathLike,
-    solver,
-    s,
+    solver: Stepper,
+    s: FlowState,
     *,
     requested_time: float | None = None,
     case: str | None = None,
@@ -123,9 +127,9 @@ def write_snapshot(
     path : path
         The file; written under a temporary name in the same folder and moved
         into place with :func:`os.replace`.
-    solver : Solver or ImmersedCase
-        The stepper of the run (its grid, boundary conditions and, with
-        bodies, ``solid_fraction``).
+    solver : Stepper
+        The stepper of the run (:class:`~nhswim.cfd.Stepper`: its grid,
+        boundary conditions, flow solver and ``solid_fraction``).
     s : FlowState
         The state; the snapshot's ``time`` is ``s.t`` exactly (nondimensional,
         units of the case's reference time).
@@ -156,8 +160,8 @@ def write_snapshot(
     ``y_bounds`` (the faces of each cell).  Data variables with dimensions
     ``(time, y, x)``: ``u``, ``v`` (velocity averaged to cell centres),
     ``p`` (kinematic pressure at ``t - dt/2``), ``vorticity`` (``dv/dx -
-    du/dy`` averaged from the cell corners) and, when ``solver`` is an
-    :class:`~nhswim.cfd.ImmersedCase`, ``solid_fraction`` (all
+    du/dy`` averaged from the cell corners) and, when ``solver`` has bodies
+    (its ``solid_fraction`` is not None), ``solid_fraction`` (all
     bodies at ``t``, the mean of the four face fractions of each cell, 0
     fluid to 1 solid).  Global attributes ``Conventions = "CF-1.8"``,
     ``title``, ``source`` (package version), ``history`` (UTC creation

@@ -57,10 +57,11 @@ import numpy as np
 import pandas as pd
 
 from nhswim.cfd.errors import CFDBlowUp, CFDError, CheckpointError
-from nhswim.cfd.flow.solver import FlowState, Solver
+from nhswim.cfd.flow.solver import FlowState
 from nhswim.cfd.runs import _runfolder as _rf
 from nhswim.cfd.runs._snapshots import write_snapshot
 from nhswim.cfd.runs.cases import build_case, case_config
+from nhswim.cfd.runs.stepper import Stepper
 from nhswim.cfd.slotcar.cases import SLOTCAR_CASES
 
 __all__ = ["run_case", "resume", "run_status", "read_series", "write_snapshot", "RUN_DEFAULTS"]
@@ -121,11 +122,12 @@ def _require_pyarrow() -> None:
 
 
 # ---- checkpoints -------------------------------------------------------------
-def _save_checkpoint(folder: Path, s: FlowState, cfg: dict, solver=None) -> Path:
+def _save_checkpoint(folder: Path, s: FlowState, cfg: dict, stepper: Stepper | None = None) -> Path:
     arrays = {k: getattr(s, k) for k in FlowState.ARRAYS if getattr(s, k) is not None}
     scalars = {k: getattr(s, k) for k in FlowState.SCALARS}
-    if hasattr(solver, "state_dict"):  # bodies: free-body state and last loads
-        arrays["bodies"] = np.array(json.dumps(solver.state_dict(), sort_keys=True))
+    extra = stepper.state_dict() if stepper is not None else {}
+    if extra:  # bodies: free-body state and last loads (a bare solver carries none)
+        arrays["bodies"] = np.array(json.dumps(extra, sort_keys=True))
     buf = io.BytesIO()
     np.savez(
         buf,
@@ -294,7 +296,7 @@ def _outputs_reached(t: float, interval: float) -> int:
 
 
 def _loop(
-    folder: Path, cfg: dict, solver: Solver, s: FlowState, progress: bool, status: _rf.RunStatus
+    folder: Path, cfg: dict, solver: Stepper, s: FlowState, progress: bool, status: _rf.RunStatus
 ) -> dict:
     t_end = float(cfg["t_end"])
     rows: list[dict] = []
@@ -303,9 +305,8 @@ def _loop(
     (folder / "snapshots").mkdir(exist_ok=True)
     bar = _progress(t_end, s.t) if progress else None
     steps_here = 0
-    swimmer = hasattr(solver, "finished")  # self-propelled: stops once swimming is steady
     final = "finished"
-    if swimmer and solver.finished(s):  # resumed after steady swimming was reached
+    if solver.finished(s):  # e.g. a swimmer resumed after steady swimming was reached
         final = "steady"
     pq = bool(cfg.get("series_parquet", False))
     last_row = _last_series_step(folder)
@@ -323,8 +324,8 @@ def _loop(
             steps_here += 1
             if bar is not None:
                 bar.update(s.t - t_old)
-                if swimmer and steps_here % 20 == 0:
-                    bar.set_postfix_str(solver.progress_text(), refresh=False)
+                if steps_here % 20 == 0 and (text := solver.progress_text()):
+                    bar.set_postfix_str(text, refresh=False)
             if s.step % cfg["series_every"] == 0:
                 rows.append(solver.diagnostics(s))
                 last_row = s.step
@@ -345,7 +346,7 @@ def _loop(
                 status.write("running", s.step, s.t, **_swim(solver))
             elif status.due():  # the heartbeat
                 status.write("running", s.step, s.t, **_swim(solver))
-            if swimmer and solver.finished(s):
+            if solver.finished(s):  # a swimmer: steady swimming reached
                 final = "steady"
                 break
     except CFDBlowUp as exc:
@@ -380,17 +381,16 @@ def _loop(
         requested_time=t_end if final == "finished" else s.t,
         case=cfg["case"],
     )
-    if swimmer:
-        solver.finalize(folder, read_series(folder))
+    solver.finalize(folder, read_series(folder))
     status.write(final, s.step, s.t, **_swim(solver))
     return {"state": final, "step": s.step, "t": s.t, **_swim(solver)}
 
 
-def _swim(solver) -> dict:
+def _swim(solver: Stepper) -> dict:
     """Steady-swim status of a self-propelled case (empty for other cases)."""
-    if not hasattr(solver, "swim_status"):
-        return {}
     st = solver.swim_status()
+    if st is None:
+        return {}
     return {
         "swim": {
             "steady": bool(st["steady"]),
@@ -596,10 +596,10 @@ def resume(folder: str | os.PathLike, *, progress: bool = True, **changes) -> di
     status.write("running", s.step, s.t)  # the record of config.json, before the file
     _write_json(folder / "config.json", cfg)
     solver, _ = build_case(cfg)
-    if hasattr(solver, "load_state"):
-        if body_state is None:
-            raise CheckpointError("checkpoint holds no body state, but the case has bodies")
+    if body_state is not None:
         solver.load_state(body_state)
+    elif solver.state_dict():  # the case carries state that the checkpoint lacks
+        raise CheckpointError("checkpoint holds no body state, but the case has bodies")
     res = _loop(folder, cfg, solver, s, progress, status)
     return {**res, **({"fallback": extra["fallback"]} if "fallback" in extra else {})}
 

@@ -37,9 +37,10 @@ import numpy as np
 import pandas as pd
 
 from nhswim.cfd.flow.boundary import BoundaryConditions
-from nhswim.cfd.flow.grid import RESOLUTIONS, slot_car_grid
+from nhswim.cfd.flow.grid import RESOLUTIONS, Grid, slot_car_grid
 from nhswim.cfd.flow.solver import FlowState, Solver
 from nhswim.cfd.runs._runfolder import atomic_write
+from nhswim.cfd.runs.stepper import Stepper
 from nhswim.cfd.slotcar.cases import SLOTCAR_CASES, slotcar_case
 from nhswim.cfd.slotcar.geometry import SlotCarGeometry
 from nhswim.cfd.slotcar.selfpropelled import SlotCarFlow
@@ -225,8 +226,13 @@ def slotcar_config(
     return cfg
 
 
-class SlotCarCase:
+class SlotCarCase(Stepper):
     """A Table 2 case as a stepper for the run loop.
+
+    A :class:`~nhswim.cfd.Stepper` that stops once swimming is steady
+    (:meth:`finished`), reports its swimming in :meth:`swim_status`, carries
+    the body and the period summaries in checkpoints and writes its analysis
+    in :meth:`finalize`.
 
     Parameters
     ----------
@@ -235,6 +241,8 @@ class SlotCarCase:
 
     Attributes
     ----------
+    solver : Solver
+        The flow solver (also its ``grid`` and ``bc``).
     flow : SlotCarFlow
         The coupled flow, fin and body.
     row : dict
@@ -246,6 +254,7 @@ class SlotCarCase:
     nhswim.cfd.SlotCarFlow : The coupled flow, fin and body it steps.
     nhswim.cfd.run_case : The run loop that drives it.
     nhswim.cfd.analyse_series : The analysis of its series.
+    nhswim.cfd.Stepper : The contract it implements for the run loop.
 
     Examples
     --------
@@ -275,7 +284,7 @@ class SlotCarCase:
         )
         grid = slot_car_grid(cfg["resolution"])
         opts = {k: cfg[k] for k in ("cfl", "dt", "fourier", "cfl_max", "pressure_solver")}
-        self.solver = Solver(
+        self._solver = Solver(
             grid, BoundaryConditions(), float(cfg["nu"]), inflow=float(cfg["initial_speed"]), **opts
         )
         self.flow = SlotCarFlow(
@@ -292,10 +301,20 @@ class SlotCarCase:
         self._steady, self._steady_checked = False, -1  # the stopping rule's last answer
         self._samples: list[tuple[float, float, float]] = []  # (t, U, fx) in this period
 
-    def __getattr__(self, name: str):
-        if name in ("solver", "flow", "cfg", "row"):
-            raise AttributeError(name)
-        return getattr(self.solver, name)
+    @property
+    def solver(self) -> Solver:
+        """The flow solver (its body-force hook is the fin's immersed boundary)."""
+        return self._solver
+
+    @property
+    def grid(self) -> Grid:
+        """The solver's grid."""
+        return self._solver.grid
+
+    @property
+    def bc(self) -> BoundaryConditions:
+        """The solver's boundary conditions."""
+        return self._solver.bc
 
     def initial_state(self) -> FlowState:
         """Uniform stream at the initial speed."""
