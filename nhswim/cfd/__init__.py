@@ -20,7 +20,8 @@ The sub-packages, in the order the data flow through them:
 - :mod:`nhswim.cfd.slotcar` -- the self-propelled slot car: geometry and
   fin kinematics, its coupling to the flow, the steady-swimming analysis,
   the Table 2 cases and their figures.
-- :mod:`nhswim.cfd.runs` -- run control: the case registry, run folders,
+- :mod:`nhswim.cfd.runs` -- run control: the case registry, the stepper
+  contract of what a run drives (:class:`Stepper`), run folders,
   atomic checkpoints with bit-identical restart, time series and NetCDF
   snapshots, tables of runs.
 - :mod:`nhswim.cfd.verification` -- verification cases with known answers:

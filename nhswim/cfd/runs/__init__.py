@@ -2,6 +2,9 @@
 
 - :mod:`~nhswim.cfd.runs.cases` -- the named flow cases and their
   configurations;
+- :mod:`~nhswim.cfd.runs.stepper` -- the contract of what the run loop
+  drives (:class:`~nhswim.cfd.runs.stepper.Stepper`): the bare solver, a flow
+  with bodies, the slot car;
 - :mod:`~nhswim.cfd.runs.run` -- running a case into a run folder, resuming
   it from its newest valid checkpoint, and its status;
 - :mod:`~nhswim.cfd.runs.table` -- several slot-car cases, one folder each,

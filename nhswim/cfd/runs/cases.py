@@ -2,8 +2,9 @@
 
 A case configuration is a plain ``dict`` (so that it can be stored in run
 folders and checkpoints and compared on resume).  :func:`case_config` fills in
-the defaults and validates it; :func:`build_case` returns the
-:class:`~nhswim.cfd.flow.solver.Solver` and the initial
+the defaults and validates it; :func:`build_case` returns the stepper (a
+:class:`~nhswim.cfd.runs.stepper.Stepper`, for a case without bodies the
+:class:`~nhswim.cfd.flow.solver.Solver` itself) and the initial
 :class:`~nhswim.cfd.flow.solver.FlowState`.
 
 Cases (:data:`CASES`):
@@ -61,8 +62,8 @@ derived from the options above), with ``coupling`` (for free bodies,
 ``"explicit"`` or ``{"coupling": "subiterations", ...}``) and ``ib_width``
 (smoothing half-width of the solid fraction in cells).  :func:`build_case`
 returns an :class:`~nhswim.cfd.immersed.config.ImmersedCase` for a case with
-bodies: it steps through :class:`~nhswim.cfd.immersed.coupling.ImmersedFlow` and has the
-``step``/``choose_dt``/``diagnostics`` interface of the solver.
+bodies: it steps through :class:`~nhswim.cfd.immersed.coupling.ImmersedFlow` and is a
+:class:`~nhswim.cfd.runs.stepper.Stepper` like the bare solver.
 """
 
 from __future__ import annotations
@@ -78,6 +79,7 @@ from nhswim.cfd.flow.grid import RESOLUTIONS, Grid, mapped_axis, slot_car_grid, 
 from nhswim.cfd.flow.solver import FlowState, Solver
 from nhswim.cfd.immersed.config import ImmersedCase, bodies_config, coupling_config, motion_config
 from nhswim.cfd.immersed.shapes import Circle, Plate
+from nhswim.cfd.runs.stepper import Stepper
 from nhswim.cfd.verification.cylinder import CYLINDER_RESOLUTIONS, cylinder_grid
 
 __all__ = [
@@ -414,7 +416,7 @@ def _axis(n: int, lo: float, hi: float, stretch: float):
     return uniform_axis(n, lo, hi) if stretch == 0 else mapped_axis(n, lo, hi, stretch)
 
 
-def build_case(cfg: dict) -> tuple[Solver | ImmersedCase, FlowState]:
+def build_case(cfg: dict) -> tuple[Stepper, FlowState]:
     """Stepper and initial state of a case configuration (see :func:`case_config`).
 
     Parameters
@@ -426,10 +428,9 @@ def build_case(cfg: dict) -> tuple[Solver | ImmersedCase, FlowState]:
     Returns
     -------
     stepper, state
-        A :class:`~nhswim.cfd.Solver` for a case without bodies, an
-        :class:`~nhswim.cfd.ImmersedCase` (same ``step``,
-        ``choose_dt`` and ``diagnostics``, stepping through
-        :class:`~nhswim.cfd.ImmersedFlow`) for a case with bodies, a
+        A :class:`~nhswim.cfd.Stepper`: a :class:`~nhswim.cfd.Solver` for a
+        case without bodies, an :class:`~nhswim.cfd.ImmersedCase` (stepping
+        through :class:`~nhswim.cfd.ImmersedFlow`) for a case with bodies, a
         :class:`~nhswim.cfd.SlotCarCase` for a Table 2 case; and the initial
         :class:`~nhswim.cfd.FlowState`.
 
@@ -439,6 +440,7 @@ def build_case(cfg: dict) -> tuple[Solver | ImmersedCase, FlowState]:
     nhswim.cfd.run_case : The same case run into a run folder.
     nhswim.cfd.Solver : The stepper of a case without bodies.
     nhswim.cfd.ImmersedCase : The stepper of a case with bodies.
+    nhswim.cfd.Stepper : What every stepper provides.
 
     Examples
     --------
