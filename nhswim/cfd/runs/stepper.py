@@ -58,8 +58,10 @@ class Stepper(Protocol):
     --------
     nhswim.cfd.build_case : Returns a stepper and its initial state.
     nhswim.cfd.run_case : The run loop that drives one.
-    nhswim.cfd.Solver, nhswim.cfd.ImmersedFlow, nhswim.cfd.ImmersedCase,
-    nhswim.cfd.SlotCarCase : The steppers.
+    nhswim.cfd.Solver : A bare flow.
+    nhswim.cfd.ImmersedFlow : A flow with immersed bodies.
+    nhswim.cfd.ImmersedCase : A flow with bodies from their descriptions.
+    nhswim.cfd.SlotCarCase : The self-propelled slot car.
 
     Examples
     --------
