@@ -353,7 +353,7 @@ class SeparableSolver:
                 self._eig[a] = self._decompose(ops[a], self._kinds[a])
         kind = self._kinds[self.k_axis] or "eig"
         self.name = kind
-        self.shift = None
+        self.shift: float | None = None  # set by set_shift below
         self.set_shift(shift)
 
     @staticmethod
@@ -421,6 +421,7 @@ class SeparableSolver:
         if kind == "fft":
             return sfft.rfft(a, axis=-1, workers=_WORKERS)
         if q is None:
+            assert kind is not None  # no eigenvector matrices: a fast transform
             typ = {"dct2": 2, "dst2": 2, "dst1": 1}[kind]
             f = sfft.dct if kind == "dct2" else sfft.dst
             return f(a, type=typ, axis=-1, norm="ortho", workers=_WORKERS)
@@ -433,6 +434,7 @@ class SeparableSolver:
             n = self.shape[axis]
             return sfft.irfft(a, n=n, axis=-1, workers=_WORKERS, overwrite_x=True)
         if q is None:
+            assert kind is not None  # no eigenvector matrices: a fast transform
             typ = {"dct2": 2, "dst2": 2, "dst1": 1}[kind]
             f = sfft.idct if kind == "dct2" else sfft.idst
             return f(a, type=typ, axis=-1, norm="ortho", workers=_WORKERS, overwrite_x=True)
