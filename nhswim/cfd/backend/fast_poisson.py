@@ -98,7 +98,7 @@ def apply_threads() -> int:
     n = get_threads()
     import numba
 
-    n = min(n, numba.config.NUMBA_NUM_THREADS)
+    n = min(n, numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]  # set at run time
     if numba.get_num_threads() != n:
         numba.set_num_threads(n)
     if _BLAS["threads"] != n:
@@ -300,9 +300,9 @@ class FastSeparableSolver:
         else:
             self._tr = _EigTransform(op_k, kind == "eig-sym")
             self._lam = self._tr.lam
-        self._jac = None
-        self._buf = None
-        self.shift = None
+        self._jac: int | None = None  # Jacobi sweeps when they are the method
+        self._buf: tuple[np.ndarray, np.ndarray] | None = None
+        self.shift: float | None = None  # set by set_shift below
         self.set_shift(shift)
 
     @property
@@ -505,7 +505,7 @@ class FastPeriodicSolver:
         self.shape = (opx.n, opy.n)
         self.singular = True
         self.along_x = along_x
-        self.shift = None
+        self.shift: float | None = None  # set by set_shift below
         self.set_shift(shift)
 
     def set_shift(self, shift: float) -> None:
