@@ -52,6 +52,7 @@ import math
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -173,8 +174,10 @@ def _load_verified(folder: Path) -> tuple[FlowState, dict, dict | None, dict]:
             bodies = json.loads(str(z["bodies"])) if "bodies" in z.files else None
     except (OSError, ValueError, KeyError) as exc:  # checksum right, content not a checkpoint
         raise CheckpointError(f"checkpoint {path} cannot be read ({exc})") from None
+    # the arrays as stored: u, v, p, and the histories that were not None (None if absent)
+    fields: dict[str, Any] = {k: arrs.get(k) for k in FlowState.ARRAYS}
     s = FlowState(
-        **{k: arrs.get(k) for k in FlowState.ARRAYS},
+        **fields,
         t=float(scal["t"]),
         step=int(scal["step"]),
         dt_prev=float(scal["dt_prev"]),
