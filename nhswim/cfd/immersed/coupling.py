@@ -134,7 +134,7 @@ def _added_mass(value) -> tuple[float, float, float] | None:
         ) from None
     if not np.all(np.isfinite(arr) & (arr >= 0)):
         raise ValueError(f"added_mass = {value!r} is not in the allowed range [0, inf)")
-    return tuple(float(v) for v in arr)
+    return float(arr[0]), float(arr[1]), float(arr[2])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -194,7 +194,7 @@ class ExplicitCoupling:
 
     def to_dict(self) -> dict:
         """JSON form."""
-        d = {"coupling": self.name}
+        d: dict[str, object] = {"coupling": self.name}
         if self.added_mass is not None:
             d["added_mass"] = list(self.added_mass)
         return d
@@ -261,7 +261,8 @@ class SubIterations:
     def __post_init__(self) -> None:
         if not (self.tol > 0 and math.isfinite(self.tol)):
             raise ValueError(f"tol = {self.tol!r} is not in the allowed range (0, inf)")
-        if not (isinstance(self.max_iter, int) and 2 <= self.max_iter <= 200):
+        max_iter: object = self.max_iter  # as given
+        if not (isinstance(max_iter, int) and 2 <= max_iter <= 200):
             raise ValueError(f"max_iter = {self.max_iter!r} is not an integer in [2, 200]")
         if not 0 < self.relaxation <= 1:
             raise ValueError(f"relaxation = {self.relaxation!r} is not in the allowed range (0, 1]")
@@ -334,7 +335,9 @@ def aitken_iterate(
     )
 
 
-def make_coupling(spec: dict | str | None):
+def make_coupling(
+    spec: dict | str | ExplicitCoupling | SubIterations | None,
+) -> ExplicitCoupling | SubIterations:
     """Coupling scheme from a name, a dict written by ``to_dict``, or a scheme.
 
     Parameters
@@ -481,7 +484,9 @@ class ImmersedFlow(Stepper):
         self.interior = interior
         self.loads: dict[str, BodyLoad] = {}
         self.iterations = 0
-        self._free = [b for b in self.bodies if isinstance(b.motion, FreeMotion)]
+        self._free: list[tuple[Body, FreeMotion]] = [
+            (b, b.motion) for b in self.bodies if isinstance(b.motion, FreeMotion)
+        ]
 
     # ---- the flow underneath ---------------------------------------------------
     @property
@@ -606,12 +611,11 @@ class ImmersedFlow(Stepper):
             return s
         if isinstance(self.coupling, SubIterations):
             w = self._subiterate(s, dt)
-            for b in self._free:
-                b.motion.commit(self._vector(b), relaxation=w)
+            for b, mo in self._free:
+                mo.commit(self._vector(b), relaxation=w)
             return s
         ma = self.coupling.added_mass
-        for b in self._free:
-            mo: FreeMotion = b.motion
+        for _, mo in self._free:
             k = mo.kinematics(s.t)
             if ma is None:
                 acc = mo.accelerations(s.t, k, mo.fluid)
@@ -626,35 +630,37 @@ class ImmersedFlow(Stepper):
         try:
             self._flow_step(s, dt)
         except Exception:
-            for b in self._free:
-                b.motion.discard()
+            for _, mo in self._free:
+                mo.discard()
             raise
         self.iterations = 1
-        for b in self._free:
-            b.motion.commit(self._vector(b))
+        for b, mo in self._free:
+            mo.commit(self._vector(b))
         return s
 
     def _subiterate(self, s: FlowState, dt: float) -> float:
         """Sub-iterate the step of ``s`` to convergence; returns the last relaxation factor."""
-        cp: SubIterations = self.coupling
+        cp = self.coupling
+        assert isinstance(cp, SubIterations)  # called only for sub-iterations
         t_new = s.t + dt
         saved = dataclasses.replace(s)
-        a0 = np.concatenate([b.motion.qddot for b in self._free])  # predictor: last accepted
-        rel = [b.motion.relaxation for b in self._free]
-        w0 = cp.relaxation if any(v is None for v in rel) else float(rel[0])
+        a0 = np.concatenate([mo.qddot for _, mo in self._free])  # predictor: last accepted
+        rel = [mo.relaxation for _, mo in self._free]
+        r0 = rel[0]
+        w0 = cp.relaxation if r0 is None or any(v is None for v in rel) else float(r0)
         old = self._old_patches(s)
 
         def trial(a: np.ndarray):
             st = dataclasses.replace(saved)
             kins = [
-                b.motion.set_trial(t_new, dt, a[3 * j : 3 * j + 3])
-                for j, b in enumerate(self._free)
+                mo.set_trial(t_new, dt, a[3 * j : 3 * j + 3])
+                for j, (_, mo) in enumerate(self._free)
             ]
             self._flow_step(st, dt, old)
             r = np.concatenate(
                 [
-                    b.motion.accelerations(t_new, kins[j], self._vector(b)) - a[3 * j : 3 * j + 3]
-                    for j, b in enumerate(self._free)
+                    mo.accelerations(t_new, kins[j], self._vector(b)) - a[3 * j : 3 * j + 3]
+                    for j, (b, mo) in enumerate(self._free)
                 ]
             )
             return r, st
@@ -662,8 +668,8 @@ class ImmersedFlow(Stepper):
         try:
             _, w, self.iterations, accepted = aitken_iterate(trial, a0, w0, dt, cp, t_new)
         except Exception:
-            for b in self._free:
-                b.motion.discard()
+            for _, mo in self._free:
+                mo.discard()
             raise
         for f in dataclasses.fields(FlowState):
             setattr(s, f.name, getattr(accepted, f.name))
@@ -721,7 +727,7 @@ class ImmersedFlow(Stepper):
             n: {"fx": ld.fx, "fy": ld.fy, "moment": ld.moment, "about": list(ld.about), "t": ld.t}
             for n, ld in self.loads.items()
         }
-        free = {b.name: b.motion.state_dict() for b in self._free}
+        free = {b.name: mo.state_dict() for b, mo in self._free}
         return {"loads": loads, "free": free, "iterations": int(self.iterations)}
 
     def load_state(self, d: dict) -> None:
@@ -749,10 +755,10 @@ class ImmersedFlow(Stepper):
             )
             for n, v in d.get("loads", {}).items()
         }
-        for b in self._free:
+        for b, _ in self._free:
             if b.name not in d.get("free", {}):
                 raise ValueError(f"checkpoint has no state of free body {b.name!r}")
-        for b in self._free:
-            b.motion.load_state(d["free"][b.name])
+        for b, mo in self._free:
+            mo.load_state(d["free"][b.name])
         self.loads = loads
         self.iterations = int(d.get("iterations", 0))
