@@ -56,6 +56,7 @@ from __future__ import annotations
 
 import copy
 import math
+from typing import overload
 
 import numpy as np
 
@@ -80,14 +81,14 @@ __all__ = [
 
 MOTION_KINDS = ("fixed", "towed", "harmonic", "rotating", "spin_pulse", "free")
 
-_PRESCRIBED_KEYS = {
+_PRESCRIBED_KEYS: dict[str, dict[str, object]] = {
     "fixed": {},
     "towed": {"velocity": [0.0, 0.0]},
     "harmonic": {"amplitude": [0.0, 0.0, 0.0], "frequency": 1.0, "phase": [0.0, 0.0, 0.0]},
     "rotating": {"omega": 0.0},
     "spin_pulse": {"omega": 0.0, "start": 0.0, "duration": 1.0},
 }
-_FREE_KEYS = {
+_FREE_KEYS: dict[str, object] = {
     "mass": None,
     "inertia": None,
     "free": ["x", "y"],
@@ -284,11 +285,11 @@ def _prescribed(d: dict) -> PrescribedMotion:
         )
     ]
 
-    def rates(t: float) -> tuple:
+    def harmonic_rates(t: float) -> tuple:
         (u, ax), (v, ay), (w, al) = (r(t) for _, r in parts)
         return (u, v, w, ax, ay, al)
 
-    return PrescribedMotion(parts[0][0], parts[1][0], parts[2][0], rates=rates)
+    return PrescribedMotion(parts[0][0], parts[1][0], parts[2][0], rates=harmonic_rates)
 
 
 def motion_from_config(d: dict) -> Motion:
@@ -428,6 +429,10 @@ def body_config(d: dict, where: str = "bodies[0]") -> dict:
     return out
 
 
+@overload
+def bodies_config(bodies: None) -> None: ...
+@overload
+def bodies_config(bodies: list[dict] | tuple[dict, ...]) -> list[dict]: ...
 def bodies_config(bodies) -> list[dict] | None:
     """Validated list of body descriptions (``None`` stays ``None``); names must be unique.
 
