@@ -71,6 +71,7 @@ from __future__ import annotations
 import copy
 import json
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -459,10 +460,10 @@ def build_case(cfg: dict) -> tuple[Stepper, FlowState]:
     if case in BODY_CASES:
         return _build_body_case(cfg, nu, opts)
     n, st = cfg["n"], float(cfg["stretch"])
-    inflow = 0.0
+    inflow: float | Callable[[float], float] = 0.0
     if case == "taylor-green":
         ax = uniform_axis(n, 0.0, 2 * np.pi, periodic=True)
-        grid, bc = Grid(ax, ax), BoundaryConditions(*["periodic"] * 4)
+        grid, bc = Grid(ax, ax), BoundaryConditions("periodic", "periodic", "periodic", "periodic")
     elif case == "taylor-green-box":
         grid = Grid(_axis(n, 0.0, np.pi, st), _axis(n, 0.0, np.pi, st))
         bc = BoundaryConditions("slip", "slip", "slip", "slip")
@@ -484,12 +485,16 @@ def build_case(cfg: dict) -> tuple[Stepper, FlowState]:
         if cfg["inflow_history"] is not None:
             hist = np.asarray(cfg["inflow_history"], dtype=float)
 
-            def inflow(t: float, th=hist[:, 0], uh=hist[:, 1]) -> float:
+            def history(t: float, th=hist[:, 0], uh=hist[:, 1]) -> float:
                 return float(np.interp(t, th, uh))
+
+            inflow = history
         else:
 
-            def inflow(t: float, u0=u0, amp=amp, per=per) -> float:
+            def pulsed(t: float, u0=u0, amp=amp, per=per) -> float:
                 return u0 * (1.0 + amp * math.sin(2.0 * math.pi * t / per))
+
+            inflow = pulsed
 
     solver = Solver(grid, bc, nu, inflow=inflow, **opts)
     if case.startswith("taylor-green"):
