@@ -30,6 +30,7 @@ from nhswim.cfd.flow.solver import FlowState, Solver
 from nhswim.cfd.immersed.coupling import (
     ExplicitCoupling,
     ImmersedFlow,
+    SubIterations,
     aitken_iterate,
     make_coupling,
 )
@@ -147,7 +148,7 @@ class SlotCarFlow:
         self.flow = ImmersedFlow(solver, [self.fin], width=width, interior=interior)
         self.ib: ImmersedBoundary = self.flow.ib
         solver.set_inflow(lambda t: self.rotation.at(t)[3])
-        self.coupling = coupling if dataclasses.is_dataclass(coupling) else make_coupling(coupling)
+        self.coupling = make_coupling(coupling)  # a scheme is kept as it is
         self.load: BodyLoad | None = None
         self.iterations = 0
         self._relaxation: float | None = None  # Aitken factor carried from step to step
@@ -200,9 +201,11 @@ class SlotCarFlow:
             load = self._anchor_load()
             return self.accelerations(load) - acc, (st, load)
 
-        w0 = self.coupling.relaxation if self._relaxation is None else self._relaxation
+        cp = self.coupling
+        assert isinstance(cp, SubIterations)  # step sub-iterates only with this scheme
+        w0 = cp.relaxation if self._relaxation is None else self._relaxation
         a, self._relaxation, self.iterations, (st, self.load) = aitken_iterate(
-            trial, a, w0, dt, self.coupling, t_new
+            trial, a, w0, dt, cp, t_new
         )
         self.rotation.set_trial(t_new, dt, a[0], a[1])  # the accepted trial
         for f in dataclasses.fields(FlowState):
@@ -268,7 +271,9 @@ class SlotCarFlow:
 
     def centre_of_pressure(self) -> float:
         """``L_cp`` of :meth:`fin_distribution` without the binned load (every step)."""
-        k = self.motion.kinematics(self.ib.t)
+        t = self.ib.t
+        assert t is not None  # the first step has set it
+        k = self.motion.kinematics(t)
         return centre_of_pressure(self.ib, "fin", (k.x, k.y), k.theta, self._chord_span())
 
     def fin_distribution(self, bins: int = 40) -> ChordLoad:
@@ -278,9 +283,12 @@ class SlotCarFlow:
         fin's fractions, so that no forced face is left out; ``L_cp`` of the
         result is the paper's centre of pressure measured from the joint.
         """
-        if not (isinstance(bins, int) and 1 <= bins <= 10000):
+        given: object = bins
+        if not (isinstance(given, int) and 1 <= given <= 10000):
             raise ValueError(f"bins = {bins!r} is not an integer in [1, 10000]")
-        k = self.motion.kinematics(self.ib.t)
+        t = self.ib.t
+        assert t is not None  # the first step has set it
+        k = self.motion.kinematics(t)
         edges = np.linspace(*self._chord_span(), bins + 1)
         return chord_distribution(self.ib, "fin", (k.x, k.y), k.theta, edges)
 
