@@ -159,11 +159,8 @@ def slotcar_config(
     """
     row = slotcar_case(name)
     if max_periods is not None:
-        if (
-            isinstance(max_periods, bool)
-            or not isinstance(max_periods, int)
-            or not (1 <= max_periods <= 100000)
-        ):
+        given: object = max_periods  # as given
+        if isinstance(given, bool) or not isinstance(given, int) or not (1 <= given <= 100000):
             raise ValueError(
                 f"max_periods = {max_periods!r} is not an integer in the allowed range [1, 100000]"
             )
@@ -330,7 +327,9 @@ class SlotCarCase(Stepper):
         """One coupled step; completed periods are summarised for the stopping rule."""
         t_old = s.t
         self.flow.step(s, dt)
-        u, fx = self.flow.rotation.speed, self.flow.load.fx
+        load = self.flow.load
+        assert load is not None  # every step sets it
+        u, fx = self.flow.rotation.speed, load.fx
         k_old = math.floor(t_old / self.period + 1e-9)
         k_new = math.floor(s.t / self.period + 1e-9)
         if not self._samples:
@@ -441,7 +440,9 @@ def swim_summary(cfg: dict, res: dict) -> dict:
     from nhswim._provenance import CFD_UNITS, describe
 
     row = slotcar_case(cfg["case"])
-    params = {k: v for k, v in row.items() if isinstance(v, (int, float, str)) and k != "paper"}
+    params: dict[str, object] = {
+        k: v for k, v in row.items() if isinstance(v, (int, float, str)) and k != "paper"
+    }
     params["nu"] = cfg.get("nu")
     summary = {k: v for k, v in res.items() if k not in ("periods", "phase", "aoa")}
     return describe(summary, parameters=params, settings=dict(cfg), table=CFD_UNITS)
