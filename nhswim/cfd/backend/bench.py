@@ -18,7 +18,7 @@ import numpy as np
 
 from nhswim.cfd.flow.boundary import BoundaryConditions
 from nhswim.cfd.flow.grid import Grid, stretched_axis, uniform_axis
-from nhswim.cfd.flow.solver import Solver
+from nhswim.cfd.flow.solver import FlowState, Solver
 
 __all__ = ["bench_grid", "bench_step", "bench_ib", "memory_bandwidth", "BENCH_FOIL"]
 
@@ -76,7 +76,7 @@ def bench_grid(nx: int, ny: int, stretched: bool) -> Grid:
     return Grid(gx, gy)
 
 
-def _solver(grid: Grid, method: str) -> tuple[Solver, object]:
+def _solver(grid: Grid, method: str) -> tuple[Solver, FlowState]:
     bc = BoundaryConditions("inflow", "outflow", "slip", "slip")
     s = Solver(grid, bc, nu=1e-4, inflow=1.0, pressure_solver=method, cfl=0.4)
     r0 = 0.1
@@ -187,7 +187,7 @@ def _time_method(grid: Grid, method: str, steps: int, rounds: int = 1) -> dict:
     solver.step(s)  # factorisation of the Helmholtz solvers happens here
     setup = time.perf_counter() - t0
     solver.step(s, s.dt_prev)  # warm-up: AB2 path
-    best = None
+    best: tuple[float, float, dict[str, float]] | None = None
     for _ in range(rounds):  # the fastest round is the least disturbed by other load
         solver.timers.reset()
         c1 = _clocks()
@@ -196,15 +196,20 @@ def _time_method(grid: Grid, method: str, steps: int, rounds: int = 1) -> dict:
         wall_r, cpu_r = np.subtract(_clocks(), c1) / steps
         if best is None or cpu_r < best[0]:
             best = (cpu_r, wall_r, dict(solver.timers.cpu))
+    assert best is not None  # one round at least
     cpu, wall, tm = best
     n = grid.ncells
+    if solver.backend == "numpy":
+        poisson = solver.poisson
+    else:
+        from nhswim.cfd.backend.fast import FastParts
+
+        fast: object = solver._fast  # the numba backend's parts
+        assert isinstance(fast, FastParts)  # built by the first step
+        poisson = fast.poisson
     out = {
-        "pressure_solver": solver.poisson.name
-        if solver.backend == "numpy"
-        else solver._fast.poisson.name,
-        "pressure_solver_description": solver.poisson.describe()
-        if solver.backend == "numpy"
-        else solver._fast.poisson.describe(),
+        "pressure_solver": poisson.name,
+        "pressure_solver_description": poisson.describe(),
         "convection_diffusion": (tm["explicit"] + tm["helmholtz"]) / steps,
         "helmholtz": tm["helmholtz"] / steps,
         "poisson": tm["poisson"] / steps,
@@ -332,10 +337,12 @@ def bench_ib(
 
         return wrapped
 
-    ib.update = timed(ib.update, "fractions")  # called by the hook, once per step
+    # the methods are wrapped in place for the timing (hence the ignores); the fractions
+    # are updated by the hook, once per step
+    ib.update = timed(ib.update, "fractions")  # type: ignore[method-assign]
     solver.body_force = timed(ib, "hook")
     # the loads are computed by the flow driver after each flow step
-    flow._load = timed(flow._load, "loads")
+    flow._load = timed(flow._load, "loads")  # type: ignore[method-assign]
     for _ in range(2):  # factorisation, then the AB2 path
         bare.step(s_bare, dt)
         case.step(s, dt)
