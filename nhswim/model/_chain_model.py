@@ -126,7 +126,7 @@ class ChainModel(Swimmer):
     # ---------------------------------------------------------------- info
     @property
     def family(self) -> str:
-        """``"chain"``: the solvers of :class:`~nhswim.model.Swimmer` that take it."""
+        """``"chain"``: the solvers of :class:`~nhswim.Swimmer` that take it."""
         return CHAIN
 
     @property

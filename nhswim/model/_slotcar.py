@@ -407,7 +407,7 @@ class SlotCarModel(Swimmer):
     # ------------------------------------------------- the Swimmer protocol
     @property
     def family(self) -> str:
-        """``"slot-car"``: the solvers of :class:`~nhswim.model.Swimmer` that take it."""
+        """``"slot-car"``: the solvers of :class:`~nhswim.Swimmer` that take it."""
         return SLOT_CAR
 
     @property

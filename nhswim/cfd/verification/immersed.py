@@ -133,7 +133,7 @@ def taylor_couette_exact(r: np.ndarray, r1: float, r2: float, omega: float) -> n
     See Also
     --------
     nhswim.cfd.verification.immersed.taylor_couette_torque : The moment of this flow on the inner
-    cylinder.
+        cylinder.
     nhswim.cfd.verification.immersed.taylor_couette : The immersed-boundary run compared with it.
 
     Examples
