@@ -1,20 +1,23 @@
-"""The solver step of the ``"numba"`` backend: the same scheme with fused kernels.
+"""The stages of the ``"numba"`` backend: the same scheme with fused kernels.
 
-:meth:`nhswim.cfd.flow.solver.Solver.step` calls :func:`fast_step` when the
-solver's ``backend`` is ``"numba"``.  The sequence of the step is that of the
-NumPy reference (see :mod:`nhswim.cfd.flow.solver`), with its array passes fused:
+:class:`NumbaStages` is the stage set a :class:`~nhswim.cfd.flow.solver.Solver`
+uses when its ``backend`` is ``"numba"``: the methods of
+:class:`~nhswim.cfd.flow.stages.NumpyStages` with the array passes of each
+stage fused into compiled kernels (:mod:`nhswim.cfd.backend._kernels`).  The
+sequence of the step, and the stages that are the same on both backends
+(boundary values, the body-force hook, the blow-up check), are those of
+:meth:`Solver.step <nhswim.cfd.flow.solver.Solver.step>`.  Per stage:
 
-1. the ghost layers (:meth:`BoundaryConditions.pad_u`, ``pad_v``: NumPy), the
-   corner flux ``u v`` (one pass), then per velocity component one pass that
-   forms convection, Laplacian, the Adams-Bashforth combination, the
-   pressure gradient, the right-hand side and, when a body-force hook is set,
-   the provisional velocity it is given;
-2. the hook (unchanged interface) and its forcing added in one pass;
-3. the boundary values at ``t^{n+1}`` (NumPy, boundary rows only);
-4. the two Helmholtz solves and
-5. the Poisson solve with :mod:`nhswim.cfd.backend.fast_poisson` (compiled Thomas,
-   transform by cost), the divergence and the projection of both components
-   in one pass each;
+1. explicit: the ghost layers (:meth:`BoundaryConditions.pad_u`, ``pad_v``:
+   NumPy), the corner flux ``u v`` (one pass), then per velocity component
+   one pass that forms convection, Laplacian, the Adams-Bashforth
+   combination, the pressure gradient, the right-hand side and, when a
+   body-force hook is set, the provisional velocity it is given;
+2. body force: the hook's forcing added in one pass per component;
+4. predictor: the two Helmholtz solves and
+5. projection: the Poisson solve with :mod:`nhswim.cfd.backend.fast_poisson`
+   (compiled Thomas, transform by cost), the divergence and the projection
+   of both components in one pass each;
 6. the pressure update with its area-weighted mean, and the Courant number
    of the new velocity, one pass each.
 
@@ -32,10 +35,9 @@ import numpy as np
 
 from nhswim.cfd.backend import _kernels as K
 from nhswim.cfd.backend.fast_poisson import apply_threads, make_fast_solver
-from nhswim.cfd.errors import CFDBlowUp
-from nhswim.cfd.flow._timers import _clock
+from nhswim.cfd.flow.stages import Explicit, FlowState, Stages, ab2_weights
 
-__all__ = ["fast_step", "fast_courant", "fast_integrals", "FastParts"]
+__all__ = ["NumbaStages", "FastParts"]
 
 _EMPTY = np.empty((0, 0))
 
@@ -86,183 +88,125 @@ class FastParts:
         self.dt_factored = dt
 
 
-def _parts(sv) -> FastParts:
-    apply_threads()
-    if sv._fast is None:
-        sv._fast = FastParts(sv)
-    return sv._fast
+class NumbaStages(Stages):
+    """The stages with fused compiled kernels (the ``"numba"`` backend).
 
-
-def fast_courant(sv, s, dt: float) -> tuple[float, tuple[float, float]]:
-    """:meth:`Solver.courant` with the compiled kernel (the same result)."""
-    fp = _parts(sv)
-    nx = s.p.shape[0]
-    rmax = np.empty(nx)
-    rarg = np.empty(nx, dtype=np.int64)
-    K.courant(s.u, s.v, fp.half_inv_dx, fp.half_inv_dy, rmax, rarg)
-    i = int(np.argmax(rmax))
-    cmax = float(rmax[i]) * dt
-    if not math.isfinite(cmax):
-        cmax = math.inf
-    return cmax, (float(sv.grid.x.centres[i]), float(sv.grid.y.centres[int(rarg[i])]))
-
-
-def fast_integrals(sv, s) -> tuple[float, float, float]:
-    """``(kinetic energy, max |div u|, max speed)`` of :meth:`Solver.diagnostics`, one pass.
-
-    The same quantities as the NumPy path, summed in another order (the
-    kinetic energy agrees to round-off, the maxima exactly).
+    The kernels' data (:class:`FastParts`) is built on first use and kept on
+    the solver as ``sv._fast``, so that it survives switching backends.  The
+    entry points (``factor``, the first stage of a step, and ``courant``,
+    ``integrals``) apply the thread count; the other stages use the parts.
     """
-    fp = _parts(sv)
-    rows = np.empty((s.p.shape[0], 3))
-    K.integrals(s.u, s.v, fp.inv_dx, fp.inv_dy, fp.area, rows)
-    return (
-        float(0.5 * rows[:, 0].sum()),
-        float(rows[:, 1].max()),
-        float(np.sqrt(rows[:, 2].max())),
-    )
 
+    name = "numba"
 
-def fast_step(sv, s, dt: float, t0: tuple[float, float]):
-    """One step of ``sv`` (a :class:`~nhswim.cfd.flow.solver.Solver`) on ``s``, in place.
+    def parts(self) -> FastParts:
+        """The solver's :class:`FastParts`, built here, with the thread count applied."""
+        apply_threads()
+        sv = self.sv
+        if sv._fast is None:
+            sv._fast = FastParts(sv)
+        return sv._fast
 
-    The same contract as :meth:`Solver.step`, with ``dt`` already chosen and
-    ``t0`` the clocks at the start of the step.
-    """
-    tm = sv.timers
-    fp = _parts(sv)
-    m_bc, nu = sv.bc, sv.nu
-    beta = 0.5 * nu * dt
-    t_new = s.t + dt
-    fp.factor(sv, dt)
-    bc = m_bc
+    def factor(self, dt: float) -> None:
+        """(Re)build the Helmholtz solvers for the step ``dt`` (``T``)."""
+        self.parts().factor(self.sv, dt)
 
-    # 1. explicit terms at t^n, fused per component
-    up, vp = bc.pad_u(s.u), bc.pad_v(s.v)
-    nx, ny = s.p.shape
-    uv = np.empty((nx + 1, ny + 1))
-    K.corner_flux(up, vp, fp.wy_lo, fp.wy_hi, fp.wx_lo, fp.wx_hi, uv)
-    c = -1.0 / beta
-    a1, a0 = (
-        (1.0, 0.0) if s.hu_prev is None else (1.0 + 0.5 * dt / s.dt_prev, -0.5 * dt / s.dt_prev)
-    )
-    s1, s0, sg = -dt * a1 * c, -dt * a0 * c, -dt * c
-    hook = sv.body_force is not None
-    rhs_u, cu = np.empty_like(s.u), np.empty_like(s.u)
-    rhs_v, cv = np.empty_like(s.v), np.empty_like(s.v)
-    uhat = np.empty_like(s.u) if hook else _EMPTY
-    vhat = np.empty_like(s.v) if hook else _EMPTY
-    hu = s.hu_prev if s.hu_prev is not None else s.u
-    hv = s.hv_prev if s.hv_prev is not None else s.v
-    K.explicit_u(
-        up,
-        uv,
-        s.u,
-        hu,
-        s.p,
-        fp.inv_dx_ext,
-        fp.inv_hx,
-        fp.inv_hy,
-        fp.inv_dy,
-        s1,
-        s0,
-        c,
-        sg,
-        bc.periodic_x,
-        beta,
-        rhs_u,
-        cu,
-        uhat,
-    )
-    K.explicit_v(
-        vp,
-        uv,
-        s.v,
-        hv,
-        s.p,
-        fp.inv_hx,
-        fp.inv_dx,
-        fp.inv_dy_ext,
-        fp.inv_hy,
-        s1,
-        s0,
-        c,
-        sg,
-        bc.periodic_y,
-        beta,
-        rhs_v,
-        cv,
-        vhat,
-    )
-    del up, vp, uv
-    t1 = _clock()
+    def explicit(self, s: FlowState, dt: float, beta: float, hook: bool) -> Explicit:
+        """Explicit terms at ``t^n`` fused per component (and the hook's provisional velocity)."""
+        sv = self.sv
+        fp = sv._fast
+        bc = sv.bc
+        up, vp = bc.pad_u(s.u), bc.pad_v(s.v)
+        nx, ny = s.p.shape
+        uv = np.empty((nx + 1, ny + 1))
+        K.corner_flux(up, vp, fp.wy_lo, fp.wy_hi, fp.wx_lo, fp.wx_hi, uv)
+        c = -1.0 / beta
+        a1, a0 = ab2_weights(s, dt)
+        s1, s0, sg = -dt * a1 * c, -dt * a0 * c, -dt * c
+        u, v = s.u, s.v
+        ex = Explicit(np.empty_like(u), np.empty_like(v), np.empty_like(u), np.empty_like(v))
+        if hook:
+            ex.uhat, ex.vhat = np.empty_like(s.u), np.empty_like(s.v)
+        hu = s.hu_prev if s.hu_prev is not None else s.u
+        hv = s.hv_prev if s.hv_prev is not None else s.v
+        K.explicit_u(
+            up, uv, s.u, hu, s.p, fp.inv_dx_ext, fp.inv_hx, fp.inv_hy, fp.inv_dy,
+            s1, s0, c, sg, bc.periodic_x, beta, ex.rhs_u, ex.cu,
+            _EMPTY if ex.uhat is None else ex.uhat,
+        )  # fmt: skip
+        K.explicit_v(
+            vp, uv, s.v, hv, s.p, fp.inv_hx, fp.inv_dx, fp.inv_dy_ext, fp.inv_hy,
+            s1, s0, c, sg, bc.periodic_y, beta, ex.rhs_v, ex.cv,
+            _EMPTY if ex.vhat is None else ex.vhat,
+        )  # fmt: skip
+        return ex
 
-    # 2. body force on the explicit provisional velocity
-    if hook:
-        fu, fv = sv.body_force(t_new, dt, uhat, vhat)
-        K.add_forcing(rhs_u, np.ascontiguousarray(fu), dt * c)
-        K.add_forcing(rhs_v, np.ascontiguousarray(fv), dt * c)
-        del uhat, vhat, fu, fv
-    t1b = _clock()
+    def add_forcing(self, ex: Explicit, fu: np.ndarray, fv: np.ndarray, scale: float) -> None:
+        """``rhs += scale f`` for both components, one pass each (``scale = -dt/beta``)."""
+        K.add_forcing(ex.rhs_u, np.ascontiguousarray(fu), scale)
+        K.add_forcing(ex.rhs_v, np.ascontiguousarray(fv), scale)
 
-    # 3. boundary values at t^{n+1}
-    inflow = sv.inflow_at(t_new)
-    u_star, v_star = np.empty_like(s.u), np.empty_like(s.v)
-    u_star[0], u_star[-1] = s.u[0], s.u[-1]
-    v_star[:, 0], v_star[:, -1] = s.v[:, 0], s.v[:, -1]
-    bc.set_normal(u_star, v_star, inflow)
-    if bc.east == "outflow":
-        u_star[-2] = s.u[-2]
-    bc.advance_outflow(sv.grid, u_star, v_star, dt, inflow)
-    t2 = _clock()
+    def helmholtz_solvers(self) -> tuple:
+        """The compiled Helmholtz solvers of ``u`` and ``v``."""
+        fp = self.sv._fast
+        return fp.helm_u, fp.helm_v
 
-    # 4. Crank-Nicolson predictor
-    ru = rhs_u[sv.su]
-    bc.implicit_terms_u(*sv.opu, u_star, ru, -1.0)
-    fp.helm_u.solve(ru, out=u_star[sv.su])
-    rv = rhs_v[:, sv.sv]
-    bc.implicit_terms_v(*sv.opv, v_star, rv, -1.0)
-    fp.helm_v.solve(rv, out=v_star[:, sv.sv])
-    if bc.periodic_x:
-        u_star[-1] = u_star[0]
-    if bc.periodic_y:
-        v_star[:, -1] = v_star[:, 0]
-    del rhs_u, rhs_v, ru, rv
-    t3 = _clock()
+    @staticmethod
+    def solve_helmholtz(helm, rhs: np.ndarray, out: np.ndarray) -> None:
+        """``helm.solve(rhs)`` written into ``out``."""
+        helm.solve(rhs, out=out)
 
-    # 5. projection
-    div = np.empty((nx, ny))
-    K.divergence(u_star, v_star, fp.inv_dx, fp.inv_dy, 1.0 / dt, div)
-    t4 = _clock()
-    phi = fp.poisson.solve(div)
-    t5 = _clock()
-    K.project(u_star, v_star, phi, fp.inv_hx, fp.inv_hy, -dt, bc.periodic_x, bc.periodic_y)
+    def divergence(self, u: np.ndarray, v: np.ndarray, dt: float) -> np.ndarray:
+        """``D u* / dt`` at the cell centres (``1/T^2``), one pass."""
+        fp = self.sv._fast
+        div = np.empty((u.shape[0] - 1, v.shape[1] - 1))
+        K.divergence(u, v, fp.inv_dx, fp.inv_dy, 1.0 / dt, div)
+        return div
 
-    # 6. pressure at t^{n+1/2}
-    p = np.empty((nx, ny))
-    rows = np.empty(nx)
-    K.pressure_update(s.p, phi, div, beta, fp.area, p, rows)
-    K.subtract(p, float(rows.sum() / fp.area_sum))
+    def poisson(self, div: np.ndarray) -> np.ndarray:
+        """Pressure correction ``phi`` with ``L_p phi = div`` (``L^2/T^2``)."""
+        return self.sv._fast.poisson.solve(div)
 
-    s.u, s.v, s.p = u_star, v_star, p
-    s.hu_prev, s.hv_prev = cu, cv
-    s.t, s.step, s.dt_prev, s.inflow = t_new, s.step + 1, dt, inflow
-    rmax = np.empty(nx)
-    rarg = np.empty(nx, dtype=np.int64)
-    K.courant(u_star, v_star, fp.half_inv_dx, fp.half_inv_dy, rmax, rarg)
-    i = int(np.argmax(rmax))
-    cmax = float(rmax[i]) * dt
-    t6 = _clock()
-    tm.add(
-        [t0, t1, t1b, t2, t3, t4, t5, t6],
-        ("explicit", "body", "rest", "helmholtz", "rest", "poisson", "rest"),
-    )
-    if not math.isfinite(cmax):
-        loc = (float(sv.grid.x.centres[i]), float(sv.grid.y.centres[int(rarg[i])]))
-        raise CFDBlowUp(s.step, s.t, loc, "non-finite velocity")
-    if cmax > sv.cfl_max:
-        loc = (float(sv.grid.x.centres[i]), float(sv.grid.y.centres[int(rarg[i])]))
-        raise CFDBlowUp(
-            s.step, s.t, loc, f"Courant number {cmax:.3g} above the limit {sv.cfl_max:g}"
+    def project(self, u: np.ndarray, v: np.ndarray, phi: np.ndarray, dt: float) -> None:
+        """``u -= dt G phi`` in place, both components in one kernel."""
+        bc, fp = self.sv.bc, self.sv._fast
+        K.project(u, v, phi, fp.inv_hx, fp.inv_hy, -dt, bc.periodic_x, bc.periodic_y)
+
+    def pressure(
+        self, p_old: np.ndarray, phi: np.ndarray, div: np.ndarray, beta: float
+    ) -> np.ndarray:
+        """``p^{n+1/2} = p^{n-1/2} + phi - beta L_p phi`` with zero area-weighted mean."""
+        fp = self.sv._fast
+        p = np.empty(p_old.shape)
+        rows = np.empty(p_old.shape[0])
+        K.pressure_update(p_old, phi, div, beta, fp.area, p, rows)
+        K.subtract(p, float(rows.sum() / fp.area_sum))
+        return p
+
+    def courant(self, s: FlowState, dt: float) -> tuple[float, tuple[float, float]]:
+        """Largest cell Courant number and its cell centre ``(x, y)``, one pass."""
+        fp, g = self.parts(), self.sv.grid
+        nx = s.p.shape[0]
+        rmax = np.empty(nx)
+        rarg = np.empty(nx, dtype=np.int64)
+        K.courant(s.u, s.v, fp.half_inv_dx, fp.half_inv_dy, rmax, rarg)
+        i = int(np.argmax(rmax))
+        cmax = float(rmax[i]) * dt
+        if not math.isfinite(cmax):
+            cmax = math.inf
+        return cmax, (float(g.x.centres[i]), float(g.y.centres[int(rarg[i])]))
+
+    def integrals(self, s: FlowState) -> tuple[float, float, float]:
+        """``(kinetic energy, max |div u|, max speed)`` in one pass.
+
+        The same quantities as the NumPy path, summed in another order (the
+        kinetic energy agrees to round-off, the maxima exactly).
+        """
+        fp = self.parts()
+        rows = np.empty((s.p.shape[0], 3))
+        K.integrals(s.u, s.v, fp.inv_dx, fp.inv_dy, fp.area, rows)
+        return (
+            float(0.5 * rows[:, 0].sum()),
+            float(rows[:, 1].max()),
+            float(np.sqrt(rows[:, 2].max())),
         )
-    return s

@@ -32,22 +32,16 @@ import numpy as np
 
 from nhswim.cfd.backend import check_backend, get_backend
 from nhswim.cfd.errors import CFDBlowUp
+from nhswim.cfd.flow import stages
 from nhswim.cfd.flow._array import xp
-from nhswim.cfd.flow._timers import STAGES, _clock, _Timers  # noqa: F401 - STAGES re-exported
+from nhswim.cfd.flow._timers import STAGES, _Timers  # noqa: F401 - STAGES re-exported
 from nhswim.cfd.flow.boundary import BoundaryConditions
 from nhswim.cfd.flow.grid import Grid
 from nhswim.cfd.flow.operators import (
     GridMetrics,
-    add_gradient_x,
-    add_gradient_y,
-    convection_u,
-    convection_v,
-    corner_flux,
     divergence,
     gradient_x,
     gradient_y,
-    laplacian_u,
-    laplacian_v,
 )
 from nhswim.cfd.flow.poisson import make_solver
 
@@ -279,6 +273,12 @@ class Solver:
     @backend.setter
     def backend(self, name: str) -> None:
         self._backend = check_backend(name)
+        if self._backend == "numba":
+            from nhswim.cfd.backend.fast import NumbaStages
+
+            self._stages: stages.Stages = NumbaStages(self)
+        else:
+            self._stages = stages.NumpyStages(self)
 
     # ---- inputs -------------------------------------------------------------
     def set_inflow(self, inflow: Inflow) -> None:
@@ -340,24 +340,7 @@ class Solver:
         A non-finite velocity anywhere gives ``inf`` at the first such cell.
         Both backends give the same number (the same operations per cell).
         """
-        if self._backend == "numba":
-            from nhswim.cfd.backend.fast import fast_courant
-
-            return fast_courant(self, s, dt)
-        uc = xp.abs(s.u[1:] + s.u[:-1])
-        uc *= 0.5 * self._inv_dx
-        vc = xp.abs(s.v[:, 1:] + s.v[:, :-1])
-        vc *= 0.5 * self._inv_dy
-        uc += vc
-        cmax = float(uc.max()) * dt
-        if math.isfinite(cmax):
-            idx = np.unravel_index(int(xp.argmax(uc)), uc.shape)
-        else:
-            bad = ~xp.isfinite(uc)
-            idx = np.unravel_index(int(xp.argmax(bad)), uc.shape)
-            cmax = math.inf
-        loc = (float(self.grid.x.centres[idx[0]]), float(self.grid.y.centres[idx[1]]))
-        return cmax, loc
+        return self._stages.courant(s, dt)
 
     def stable_dt(self, s: FlowState) -> float:
         """Time step allowed by the CFL target, the viscous limit and ``dt_max``."""
@@ -398,123 +381,39 @@ class Solver:
     def step(self, s: FlowState, dt: float | None = None) -> FlowState:
         """Advance ``s`` by one time step (in place) and return it.
 
+        The stages are those of the module's scheme, each a call to the
+        solver's stage set (:mod:`nhswim.cfd.flow.stages`: the NumPy or the
+        Numba implementation of the same methods, after ``backend``).
+
         Raises
         ------
         CFDBlowUp
             If the new velocity is not finite or its Courant number exceeds
             ``cfl_max``.
         """
-        t0 = _clock()
-        dt = self.choose_dt(s) if dt is None else float(dt)
-        if self._backend == "numba":
-            from nhswim.cfd.backend.fast import fast_step
-
-            return fast_step(self, s, dt, t0)
-        tm = self.timers
-        m, bc, nu = self.m, self.bc, self.nu
-        beta = 0.5 * nu * dt
-        t_new = s.t + dt
-        self._factor(dt)
-
-        # 1. explicit terms at t^n: convection (AB2), pressure gradient, half the
-        #    diffusion.  The right-hand side is built already multiplied by -1/beta,
-        #    the form the Helmholtz solve (L - 1/beta) u* = -rhs/beta needs.
-        up, vp = bc.pad_u(s.u), bc.pad_v(s.v)
-        uv = corner_flux(m, up, vp)
-        cu = convection_u(m, up, vp, uv)  # +div(uu): H = -cu
-        cv = convection_v(m, up, vp, uv)
-        lu, lv = laplacian_u(m, up), laplacian_v(m, vp)
-        c = -1.0 / beta
-        a1, a0 = (
-            (1.0, 0.0) if s.hu_prev is None else (1.0 + 0.5 * dt / s.dt_prev, -0.5 * dt / s.dt_prev)
-        )
-        rhs_u = self._explicit_rhs(cu, s.hu_prev, s.u, lu, a1, a0, dt, c)
-        rhs_v = self._explicit_rhs(cv, s.hv_prev, s.v, lv, a1, a0, dt, c)
-        add_gradient_x(m, s.p, rhs_u, -dt * c, bc.periodic_x)
-        add_gradient_y(m, s.p, rhs_v, -dt * c, bc.periodic_y)
-        t1 = _clock()
-
-        # 2. body force on the explicit provisional velocity (immersed boundary hook):
-        #    u_hat = u^n + dt (AB2(H) - G p) + 2 beta L u^n
-        if self.body_force is not None:
-            fu, fv = self.body_force(
-                t_new, dt, rhs_u * (-beta) + beta * lu, rhs_v * (-beta) + beta * lv
-            )
-            rhs_u += (dt * c) * fu
-            rhs_v += (dt * c) * fv
-        t1b = _clock()
-
-        # 3. boundary values at t^{n+1}
-        inflow = self.inflow_at(t_new)
-        u_star, v_star = xp.empty_like(s.u), xp.empty_like(s.v)
-        u_star[0], u_star[-1] = s.u[0], s.u[-1]
-        v_star[:, 0], v_star[:, -1] = s.v[:, 0], s.v[:, -1]
-        bc.set_normal(u_star, v_star, inflow)
-        if bc.east == "outflow":
-            u_star[-2] = s.u[-2]  # upwind neighbour of the convective outflow
-        bc.advance_outflow(self.grid, u_star, v_star, dt, inflow)
-        t2 = _clock()
-
-        # 4. Crank-Nicolson predictor: (L - 1/beta) u* = c rhs, boundary part of L moved right
-        ru = rhs_u[self.su]
-        bc.implicit_terms_u(*self.opu, u_star, ru, -1.0)
-        u_star[self.su] = self.helm_u.solve(ru)
-        rv = rhs_v[:, self.sv]
-        bc.implicit_terms_v(*self.opv, v_star, rv, -1.0)
-        v_star[:, self.sv] = self.helm_v.solve(rv)
-        if bc.periodic_x:
-            u_star[-1] = u_star[0]
-        if bc.periodic_y:
-            v_star[:, -1] = v_star[:, 0]
-        t3 = _clock()
-
-        # 5. projection onto discretely divergence-free fields
-        div = divergence(m, u_star, v_star)
-        div *= 1.0 / dt
-        t4 = _clock()
-        phi = self.poisson.solve(div)
-        t5 = _clock()
-        add_gradient_x(m, phi, u_star, -dt, bc.periodic_x)
-        add_gradient_y(m, phi, v_star, -dt, bc.periodic_y)
-        if bc.periodic_x:
-            u_star[-1] = u_star[0]
-        if bc.periodic_y:
-            v_star[:, -1] = v_star[:, 0]
-
-        # 6. pressure at t^{n+1/2}
-        p = s.p + phi
-        p -= beta * div
-        p -= float((m.area * p).sum() / m.area.sum())
-
-        s.u, s.v, s.p = u_star, v_star, p
-        s.hu_prev, s.hv_prev = cu, cv
-        s.t, s.step, s.dt_prev, s.inflow = t_new, s.step + 1, dt, inflow
-        cmax, loc = self.courant(s, dt)
-        t6 = _clock()
-        tm.add(
-            [t0, t1, t1b, t2, t3, t4, t5, t6],
-            ("explicit", "body", "rest", "helmholtz", "rest", "poisson", "rest"),
-        )
-        if not math.isfinite(cmax):
-            raise CFDBlowUp(s.step, s.t, loc, "non-finite velocity")
-        if cmax > self.cfl_max:
-            raise CFDBlowUp(
-                s.step, s.t, loc, f"Courant number {cmax:.3g} above the limit {self.cfl_max:g}"
-            )
+        st, tm, hook = self._stages, self.timers, self.body_force
+        with tm.step():
+            with tm("explicit"):  # 1. explicit terms at t^n
+                dt = self.choose_dt(s) if dt is None else float(dt)
+                beta, t_new = 0.5 * self.nu * dt, s.t + dt
+                st.factor(dt)
+                ex = st.explicit(s, dt, beta, hook is not None)
+            if hook is not None:  # 2. body force on the explicit provisional velocity
+                with tm("body"):
+                    stages.body_force(hook, st, ex, t_new, dt, beta)
+            inflow = self.inflow_at(t_new)  # 3. boundary values at t^{n+1}
+            u_star, v_star = stages.boundary_values(self, s, dt, inflow)
+            with tm("helmholtz"):  # 4. Crank-Nicolson predictor
+                st.helmholtz(ex, u_star, v_star)
+            div = st.divergence(u_star, v_star, dt)  # 5. projection
+            with tm("poisson"):
+                phi = st.poisson(div)
+            st.project(u_star, v_star, phi, dt)
+            p = st.pressure(s.p, phi, div, beta)  # 6. pressure at t^{n+1/2}
+            stages.new_level(s, (u_star, v_star, p), ex, dt, inflow)
+            cmax, loc = st.courant(s, dt)
+        stages.check_blowup(s, cmax, loc, self.cfl_max)
         return s
-
-    @staticmethod
-    def _explicit_rhs(conv, conv_prev, u, lap, a1, a0, dt, c):
-        """``c [u + dt (-(a1 conv + a0 conv_prev)) + beta lap]`` with ``c beta = -1``, in place."""
-        out = xp.multiply(conv, -dt * a1 * c)
-        tmp = xp.empty_like(out)
-        if a0 != 0.0:
-            xp.multiply(conv_prev, -dt * a0 * c, out=tmp)
-            out += tmp
-        xp.multiply(u, c, out=tmp)
-        out += tmp
-        out -= lap
-        return out
 
     def advance(self, s: FlowState, t_end: float, callback=None) -> FlowState:
         """Step ``s`` until ``t_end`` (the last step is shortened to land on it).
@@ -552,7 +451,7 @@ class Solver:
             ``max_divergence`` (``1/T``), ``net_flux`` (net volume flux into the
             domain, ``L^2/T``), ``courant``, ``max_speed``.
         """
-        g, m = self.grid, self.m
+        g = self.grid
         dy, dx = g.y.widths, g.x.widths
         net = float(
             xp.dot(s.u[0], dy)
@@ -561,33 +460,15 @@ class Solver:
             - xp.dot(s.v[:, -1], dx)
         )
         cmax, _ = self.courant(s, s.dt_prev) if s.dt_prev > 0 else (0.0, None)
-        if self._backend == "numba":
-            from nhswim.cfd.backend.fast import fast_integrals
-
-            ke, dmax, vmax = fast_integrals(self, s)
-            return {
-                "t": float(s.t),
-                "step": int(s.step),
-                "dt": float(s.dt_prev),
-                "inflow": float(s.inflow),
-                "kinetic_energy": ke,
-                "max_divergence": dmax,
-                "net_flux": net,
-                "courant": float(cmax),
-                "max_speed": vmax,
-            }
-        div = divergence(m, s.u, s.v)
-        uc = 0.5 * (s.u[1:] + s.u[:-1])
-        vc = 0.5 * (s.v[:, 1:] + s.v[:, :-1])
-        sp2 = uc * uc + vc * vc
+        ke, dmax, vmax = self._stages.integrals(s)
         return {
             "t": float(s.t),
             "step": int(s.step),
             "dt": float(s.dt_prev),
             "inflow": float(s.inflow),
-            "kinetic_energy": float(0.5 * (m.area * sp2).sum()),
-            "max_divergence": float(xp.abs(div).max()),
+            "kinetic_energy": ke,
+            "max_divergence": dmax,
             "net_flux": net,
             "courant": float(cmax),
-            "max_speed": float(np.sqrt(sp2.max())),
+            "max_speed": vmax,
         }

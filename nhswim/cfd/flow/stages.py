@@ -1,0 +1,320 @@
+"""The stages of the fractional step and their NumPy implementation.
+
+:meth:`nhswim.cfd.flow.solver.Solver.step` is the sequence of the scheme;
+each stage is a call to a method of the solver's stage set, one object per
+backend with the same methods:
+
+- :class:`NumpyStages` here (the vectorised reference);
+- :class:`nhswim.cfd.backend.fast.NumbaStages` (fused compiled kernels).
+
+The stages that are the same on both backends are written once, here:
+the body-force hook (:func:`body_force`), the boundary values at
+:math:`t^{n+1}` (:func:`boundary_values`), the Crank-Nicolson predictor
+around the backend's Helmholtz solves (:meth:`Stages.helmholtz`), the new
+time level (:func:`new_level`) and the blow-up check (:func:`check_blowup`).
+
+A backend may fuse several operations of a stage into one pass (the Numba
+explicit stage also forms the provisional velocity the hook is given; the
+NumPy one leaves that to :meth:`Stages.provisional`), but the stage
+boundaries are those of the scheme and shared by both.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from nhswim.cfd.errors import CFDBlowUp
+from nhswim.cfd.flow._array import xp
+from nhswim.cfd.flow.operators import (
+    add_gradient_x,
+    add_gradient_y,
+    convection_u,
+    convection_v,
+    corner_flux,
+    divergence,
+    laplacian_u,
+    laplacian_v,
+)
+
+#: The solver and the state the stages work on: a
+#: :class:`~nhswim.cfd.flow.solver.Solver` and a
+#: :class:`~nhswim.cfd.flow.solver.FlowState` (not imported here: the solver
+#: module imports this one).
+Solver = Any
+FlowState = Any
+#: The body-force hook ``f(t_new, dt, u_hat, v_hat) -> (fu, fv)`` (``L/T^2``).
+BodyForce = Callable[[float, float, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+__all__ = [
+    "Explicit",
+    "Stages",
+    "NumpyStages",
+    "ab2_weights",
+    "body_force",
+    "boundary_values",
+    "new_level",
+    "check_blowup",
+]
+
+
+@dataclass(slots=True)
+class Explicit:
+    """What the explicit stage hands to the later ones.
+
+    Attributes
+    ----------
+    rhs_u, rhs_v : ndarray
+        Right-hand sides of the Helmholtz solves, already multiplied by
+        ``-1/beta`` (``1/L^2`` times velocity); the predictor consumes them.
+    cu, cv : ndarray
+        Convection terms ``div(u u)`` at ``t^n`` (``L/T^2``): the next step's
+        Adams-Bashforth history.
+    uhat, vhat : ndarray or None
+        Provisional velocity for the body-force hook (``L/T``) where the
+        backend forms it in this stage, else None.
+    lu, lv : ndarray or None
+        Laplacians of ``u^n``, ``v^n`` where the backend forms the
+        provisional velocity from them later, else None.
+    """
+
+    rhs_u: np.ndarray | None
+    rhs_v: np.ndarray | None
+    cu: np.ndarray
+    cv: np.ndarray
+    uhat: np.ndarray | None = None
+    vhat: np.ndarray | None = None
+    lu: np.ndarray | None = None
+    lv: np.ndarray | None = None
+
+
+def ab2_weights(s: FlowState, dt: float) -> tuple[float, float]:
+    """Adams-Bashforth 2 weights ``(a1, a0)`` of ``H^n`` and ``H^{n-1}`` (forward Euler first)."""
+    if s.hu_prev is None:
+        return 1.0, 0.0
+    return 1.0 + 0.5 * dt / s.dt_prev, -0.5 * dt / s.dt_prev
+
+
+class Stages:
+    """The stage set of one solver: the methods :meth:`Solver.step` calls.
+
+    Subclasses implement the array work (``factor``, ``explicit``,
+    ``add_forcing``, ``solve_helmholtz``, ``divergence``, ``poisson``,
+    ``project``, ``pressure``, ``courant``, ``integrals``); the shared
+    structure of the predictor is here.
+
+    Parameters
+    ----------
+    sv : Solver
+        The solver whose grid, boundary conditions and operators are used.
+    """
+
+    name = ""
+
+    def __init__(self, sv: Solver) -> None:
+        self.sv = sv
+
+    def provisional(self, ex: Explicit, beta: float) -> tuple[np.ndarray, np.ndarray]:
+        """Explicit provisional velocity ``u^n + dt (AB2(H) - G p) + 2 beta L u^n`` (``L/T``)."""
+        return ex.uhat, ex.vhat
+
+    def helmholtz(self, ex: Explicit, u_star: np.ndarray, v_star: np.ndarray) -> None:
+        """Crank-Nicolson predictor: ``(L - 1/beta) u* = rhs`` into the interior of ``u_star``.
+
+        The boundary part of ``L`` is moved to the right-hand side, which is
+        consumed (``ex.rhs_u``, ``ex.rhs_v`` are released).
+        """
+        sv = self.sv
+        bc, su, sv_ = sv.bc, sv.su, sv.sv
+        helm_u, helm_v = self.helmholtz_solvers()
+        ru = ex.rhs_u[su]
+        bc.implicit_terms_u(*sv.opu, u_star, ru, -1.0)
+        self.solve_helmholtz(helm_u, ru, u_star[su])
+        rv = ex.rhs_v[:, sv_]
+        bc.implicit_terms_v(*sv.opv, v_star, rv, -1.0)
+        self.solve_helmholtz(helm_v, rv, v_star[:, sv_])
+        if bc.periodic_x:
+            u_star[-1] = u_star[0]
+        if bc.periodic_y:
+            v_star[:, -1] = v_star[:, 0]
+        ex.rhs_u = ex.rhs_v = None
+
+
+class NumpyStages(Stages):
+    """The stages as vectorised NumPy array code (the reference backend)."""
+
+    name = "numpy"
+
+    def factor(self, dt: float) -> None:
+        """(Re)build the Helmholtz solvers for the step ``dt`` (``T``)."""
+        self.sv._factor(dt)
+
+    def explicit(self, s: FlowState, dt: float, beta: float, hook: bool) -> Explicit:
+        """Explicit terms at ``t^n``: convection (AB2), pressure gradient, half the diffusion.
+
+        The right-hand side is built already multiplied by ``-1/beta``, the
+        form the Helmholtz solve ``(L - 1/beta) u* = -rhs/beta`` needs.
+        """
+        sv = self.sv
+        m, bc = sv.m, sv.bc
+        up, vp = bc.pad_u(s.u), bc.pad_v(s.v)
+        uv = corner_flux(m, up, vp)
+        cu = convection_u(m, up, vp, uv)  # +div(uu): H = -cu
+        cv = convection_v(m, up, vp, uv)
+        lu, lv = laplacian_u(m, up), laplacian_v(m, vp)
+        c = -1.0 / beta
+        a1, a0 = ab2_weights(s, dt)
+        rhs_u = self._explicit_rhs(cu, s.hu_prev, s.u, lu, a1, a0, dt, c)
+        rhs_v = self._explicit_rhs(cv, s.hv_prev, s.v, lv, a1, a0, dt, c)
+        add_gradient_x(m, s.p, rhs_u, -dt * c, bc.periodic_x)
+        add_gradient_y(m, s.p, rhs_v, -dt * c, bc.periodic_y)
+        if hook:
+            return Explicit(rhs_u, rhs_v, cu, cv, lu=lu, lv=lv)
+        return Explicit(rhs_u, rhs_v, cu, cv)
+
+    @staticmethod
+    def _explicit_rhs(conv, conv_prev, u, lap, a1, a0, dt, c) -> np.ndarray:
+        """``c [u + dt (-(a1 conv + a0 conv_prev)) + beta lap]`` with ``c beta = -1``."""
+        out = xp.multiply(conv, -dt * a1 * c)
+        tmp = xp.empty_like(out)
+        if a0 != 0.0:
+            xp.multiply(conv_prev, -dt * a0 * c, out=tmp)
+            out += tmp
+        xp.multiply(u, c, out=tmp)
+        out += tmp
+        out -= lap
+        return out
+
+    def provisional(self, ex: Explicit, beta: float) -> tuple[np.ndarray, np.ndarray]:
+        """Explicit provisional velocity ``u^n + dt (AB2(H) - G p) + 2 beta L u^n`` (``L/T``)."""
+        return ex.rhs_u * (-beta) + beta * ex.lu, ex.rhs_v * (-beta) + beta * ex.lv
+
+    def add_forcing(self, ex: Explicit, fu: np.ndarray, fv: np.ndarray, scale: float) -> None:
+        """``rhs += scale f`` for both components (``scale = -dt/beta``)."""
+        ex.rhs_u += scale * fu
+        ex.rhs_v += scale * fv
+
+    def helmholtz_solvers(self) -> tuple:
+        """The factorised Helmholtz solvers of ``u`` and ``v``."""
+        return self.sv.helm_u, self.sv.helm_v
+
+    @staticmethod
+    def solve_helmholtz(helm, rhs: np.ndarray, out: np.ndarray) -> None:
+        """``out[...] = helm.solve(rhs)``."""
+        out[...] = helm.solve(rhs)
+
+    def divergence(self, u: np.ndarray, v: np.ndarray, dt: float) -> np.ndarray:
+        """``D u* / dt`` at the cell centres (``1/T^2``)."""
+        div = divergence(self.sv.m, u, v)
+        div *= 1.0 / dt
+        return div
+
+    def poisson(self, div: np.ndarray) -> np.ndarray:
+        """Pressure correction ``phi`` with ``L_p phi = div`` (``L^2/T^2``)."""
+        return self.sv.poisson.solve(div)
+
+    def project(self, u: np.ndarray, v: np.ndarray, phi: np.ndarray, dt: float) -> None:
+        """``u -= dt G phi`` in place: the new velocity, divergence-free to round-off."""
+        sv = self.sv
+        m, bc = sv.m, sv.bc
+        add_gradient_x(m, phi, u, -dt, bc.periodic_x)
+        add_gradient_y(m, phi, v, -dt, bc.periodic_y)
+        if bc.periodic_x:
+            u[-1] = u[0]
+        if bc.periodic_y:
+            v[:, -1] = v[:, 0]
+
+    def pressure(
+        self, p_old: np.ndarray, phi: np.ndarray, div: np.ndarray, beta: float
+    ) -> np.ndarray:
+        """``p^{n+1/2} = p^{n-1/2} + phi - beta L_p phi`` with zero area-weighted mean."""
+        m = self.sv.m
+        p = p_old + phi
+        p -= beta * div
+        p -= float((m.area * p).sum() / m.area.sum())
+        return p
+
+    def courant(self, s: FlowState, dt: float) -> tuple[float, tuple[float, float]]:
+        """Largest cell Courant number and the centre ``(x, y)`` of its cell."""
+        sv = self.sv
+        uc = xp.abs(s.u[1:] + s.u[:-1])
+        uc *= 0.5 * sv._inv_dx
+        vc = xp.abs(s.v[:, 1:] + s.v[:, :-1])
+        vc *= 0.5 * sv._inv_dy
+        uc += vc
+        cmax = float(uc.max()) * dt
+        if math.isfinite(cmax):
+            idx = np.unravel_index(int(xp.argmax(uc)), uc.shape)
+        else:
+            bad = ~xp.isfinite(uc)
+            idx = np.unravel_index(int(xp.argmax(bad)), uc.shape)
+            cmax = math.inf
+        loc = (float(sv.grid.x.centres[idx[0]]), float(sv.grid.y.centres[idx[1]]))
+        return cmax, loc
+
+    def integrals(self, s: FlowState) -> tuple[float, float, float]:
+        """``(kinetic energy, max |div u|, max speed)`` (``L^4/T^2``, ``1/T``, ``L/T``)."""
+        m = self.sv.m
+        div = divergence(m, s.u, s.v)
+        uc = 0.5 * (s.u[1:] + s.u[:-1])
+        vc = 0.5 * (s.v[:, 1:] + s.v[:, :-1])
+        sp2 = uc * uc + vc * vc
+        return (
+            float(0.5 * (m.area * sp2).sum()),
+            float(xp.abs(div).max()),
+            float(np.sqrt(sp2.max())),
+        )
+
+
+# ---- stages written once for both backends ------------------------------------
+def body_force(
+    hook: BodyForce, st: Stages, ex: Explicit, t_new: float, dt: float, beta: float
+) -> None:
+    """Call the hook on the provisional velocity and add its forcing to the right-hand sides."""
+    fu, fv = hook(t_new, dt, *st.provisional(ex, beta))
+    ex.uhat = ex.vhat = ex.lu = ex.lv = None
+    st.add_forcing(ex, fu, fv, dt * (-1.0 / beta))
+
+
+def boundary_values(
+    sv: Solver, s: FlowState, dt: float, inflow: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """New velocity arrays with the boundary values at ``t^{n+1}`` (inflow ``inflow``, ``L/T``).
+
+    The normal velocity of the sides and the convective outflow are set;
+    the interior is left for the predictor.
+    """
+    bc = sv.bc
+    u_star, v_star = xp.empty_like(s.u), xp.empty_like(s.v)
+    u_star[0], u_star[-1] = s.u[0], s.u[-1]
+    v_star[:, 0], v_star[:, -1] = s.v[:, 0], s.v[:, -1]
+    bc.set_normal(u_star, v_star, inflow)
+    if bc.east == "outflow":
+        u_star[-2] = s.u[-2]  # upwind neighbour of the convective outflow
+    bc.advance_outflow(sv.grid, u_star, v_star, dt, inflow)
+    return u_star, v_star
+
+
+def new_level(
+    s: FlowState,
+    uvp: tuple[np.ndarray, np.ndarray, np.ndarray],
+    ex: Explicit,
+    dt: float,
+    inflow: float,
+) -> None:
+    """Move ``s`` to ``t + dt``: velocity and pressure ``uvp``, the AB2 history from ``ex``."""
+    s.u, s.v, s.p = uvp
+    s.hu_prev, s.hv_prev = ex.cu, ex.cv
+    s.t, s.step, s.dt_prev, s.inflow = s.t + dt, s.step + 1, dt, inflow
+
+
+def check_blowup(s: FlowState, cmax: float, loc: tuple[float, float], cfl_max: float) -> None:
+    """Raise :class:`CFDBlowUp` for a non-finite velocity or a Courant number above ``cfl_max``."""
+    if not math.isfinite(cmax):
+        raise CFDBlowUp(s.step, s.t, loc, "non-finite velocity")
+    if cmax > cfl_max:
+        raise CFDBlowUp(s.step, s.t, loc, f"Courant number {cmax:.3g} above the limit {cfl_max:g}")
