@@ -11,12 +11,14 @@ adaptive step, the periodic Taylor-Green vortex, the lid-driven cavity on a
 stretched grid, and a channel periodic in x with a body-force hook (the
 digest includes the provisional velocities given to the hook).
 
-Run this file as a script to print the current values.
+The timers' split of a step into its stages is checked on both backends
+too.  Run this file as a script to print the current values.
 """
 
 from __future__ import annotations
 
 import hashlib
+from time import perf_counter_ns as time_ns
 
 import numpy as np
 import pytest
@@ -164,6 +166,59 @@ def test_five_steps_give_the_pinned_numbers(case, name):
     want = PINNED[case, name]
     assert (t, ke) == (float.fromhex(want[1]), float.fromhex(want[2]))
     assert digest == want[0]
+
+
+@pytest.mark.parametrize("name", BACKENDS)
+def test_the_timers_split_each_step_into_its_stages(name):
+    import time
+
+    from nhswim.cfd.errors import CFDBlowUp
+    from nhswim.cfd.flow.solver import STAGES
+
+    old = backend.get_backend()
+    backend.set_backend(name)
+    try:
+        sv, s, _ = _forced_channel()
+        sv.step(s)
+        tm = sv.timers
+        tm.reset()
+        w0 = time.perf_counter()
+        for _ in range(3):
+            sv.step(s)
+        wall = time.perf_counter() - w0
+        parts = [getattr(tm, k) for k in STAGES]
+        assert tm.steps == 3 and min(parts) > 0.0 and sorted(tm.cpu) == sorted(STAGES)
+        assert sum(parts) <= wall and min(tm.cpu.values()) >= 0.0
+        sv.body_force, sv.cfl_max = None, 1e-6
+        body = tm.body
+        with pytest.raises(CFDBlowUp, match="Courant number .* above the limit 1e-06"):
+            sv.step(s)
+        assert tm.steps == 4 and tm.body == body  # checked after the step: counted
+
+        def failing(*args):
+            raise RuntimeError("hook")
+
+        sv.body_force = failing
+        with pytest.raises(RuntimeError, match="hook"):
+            sv.step(s)
+        assert tm.steps == 4  # a step that did not finish is not counted
+    finally:
+        backend.set_backend(old)
+
+
+def test_a_timed_stage_costs_microseconds():
+    from nhswim.cfd.flow._timers import _Timers
+
+    tm, best = _Timers(), float("inf")
+    for _ in range(20):
+        t0 = time_ns()
+        with tm.step():
+            for _ in range(100):
+                with tm("poisson"):
+                    pass
+        best = min(best, (time_ns() - t0) / 100)
+    assert best < 20e3  # ns per stage; measured about 1e3
+    assert tm.steps == 20 and tm.poisson > 0.0
 
 
 if __name__ == "__main__":  # pragma: no cover - prints the values to pin

@@ -8,7 +8,9 @@
   (walls, inflow, convective outflow, free slip, periodic);
 - :mod:`~nhswim.cfd.flow.poisson` -- the elliptic (Poisson and Helmholtz)
   solvers: separable by transforms or eigenvectors, or sparse direct;
-- :mod:`~nhswim.cfd.flow.solver` -- the time step (explicit terms,
-  predictor with the body-force hook, projection, pressure update) and the
-  flow state.
+- :mod:`~nhswim.cfd.flow.stages` -- the stages of the step (explicit terms,
+  body-force hook, boundary values, predictor, projection, pressure update)
+  and their NumPy implementation;
+- :mod:`~nhswim.cfd.flow.solver` -- the time step as the sequence of those
+  stages, and the flow state.
 """

@@ -6,10 +6,10 @@ The scheme (all terms second-order central differences on the staggered grid):
    extrapolated by Adams-Bashforth 2,
    :math:`(1 + r/2) H^n - (r/2) H^{n-1}` with :math:`r = \\Delta t_n/\\Delta t_{n-1}`
    (forward Euler on the first step);
-2. boundary values at :math:`t^{n+1}`: inflow :math:`U(t^{n+1})`, convective
-   outflow balanced to the inflow flux;
-3. body force :math:`\\mathbf f` from the hook, evaluated on the explicit
+2. body force :math:`\\mathbf f` from the hook, evaluated on the explicit
    provisional velocity (the place where an immersed boundary acts);
+3. boundary values at :math:`t^{n+1}`: inflow :math:`U(t^{n+1})`, convective
+   outflow balanced to the inflow flux;
 4. Crank-Nicolson predictor (incremental pressure):
    :math:`(I - \\beta L)\\mathbf u^* = \\mathbf u^n + \\Delta t(\\mathrm{AB2}(H)
    - G p^{n-1/2} + \\mathbf f) + \\beta L \\mathbf u^n`, :math:`\\beta = \\nu\\Delta t/2`;
@@ -17,6 +17,10 @@ The scheme (all terms second-order central differences on the staggered grid):
    :math:`\\mathbf u^{n+1} = \\mathbf u^* - \\Delta t\\, G\\phi`, so that
    :math:`D\\mathbf u^{n+1} = 0` to round-off;
 6. pressure update :math:`p^{n+1/2} = p^{n-1/2} + \\phi - \\beta L_p\\phi`.
+
+:meth:`Solver.step` is this sequence; each stage is a method of the
+solver's stage set (``nhswim.cfd.flow.stages``), the NumPy or the Numba
+implementation after the solver's ``backend``.
 
 All quantities are in the units of the case (``L`` and ``T`` for the slot
 car: velocities in ``L/T``, kinematic pressure ``p/rho`` in ``L^2/T^2``).
@@ -382,7 +386,7 @@ class Solver:
         """Advance ``s`` by one time step (in place) and return it.
 
         The stages are those of the module's scheme, each a call to the
-        solver's stage set (:mod:`nhswim.cfd.flow.stages`: the NumPy or the
+        solver's stage set (``nhswim.cfd.flow.stages``: the NumPy or the
         Numba implementation of the same methods, after ``backend``).
 
         Raises
