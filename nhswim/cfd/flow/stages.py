@@ -22,6 +22,7 @@ boundaries are those of the scheme and shared by both.
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -99,13 +100,11 @@ def ab2_weights(s: FlowState, dt: float) -> tuple[float, float]:
     return 1.0 + 0.5 * dt / s.dt_prev, -0.5 * dt / s.dt_prev
 
 
-class Stages:
+class Stages(ABC):
     """The stage set of one solver: the methods :meth:`Solver.step` calls.
 
-    Subclasses implement the array work (``factor``, ``explicit``,
-    ``add_forcing``, ``solve_helmholtz``, ``divergence``, ``poisson``,
-    ``project``, ``pressure``, ``courant``, ``integrals``); the shared
-    structure of the predictor is here.
+    Subclasses implement the array work (the abstract methods, one or a few
+    per stage); the shared structure of the predictor is here.
 
     Parameters
     ----------
@@ -117,6 +116,53 @@ class Stages:
 
     def __init__(self, sv: Solver) -> None:
         self.sv = sv
+
+    @abstractmethod
+    def factor(self, dt: float) -> None:
+        """(Re)build the Helmholtz solvers for the step ``dt`` (``T``)."""
+
+    @abstractmethod
+    def explicit(self, s: FlowState, dt: float, beta: float, hook: bool) -> Explicit:
+        """Stage 1: explicit terms at ``t^n`` (``hook``: a body-force hook will be called)."""
+
+    @abstractmethod
+    def add_forcing(self, ex: Explicit, fu: np.ndarray, fv: np.ndarray, scale: float) -> None:
+        """Stage 2: ``rhs += scale f`` for both components (``scale = -dt/beta``)."""
+
+    @abstractmethod
+    def helmholtz_solvers(self) -> tuple:
+        """The factorised Helmholtz solvers of ``u`` and ``v`` (stage 4)."""
+
+    @staticmethod
+    @abstractmethod
+    def solve_helmholtz(helm, rhs: np.ndarray, out: np.ndarray) -> None:
+        """Stage 4: the solution of ``helm`` for ``rhs`` written into ``out``."""
+
+    @abstractmethod
+    def divergence(self, u: np.ndarray, v: np.ndarray, dt: float) -> np.ndarray:
+        """Stage 5: ``D u* / dt`` at the cell centres (``1/T^2``)."""
+
+    @abstractmethod
+    def poisson(self, div: np.ndarray) -> np.ndarray:
+        """Stage 5: pressure correction ``phi`` with ``L_p phi = div`` (``L^2/T^2``)."""
+
+    @abstractmethod
+    def project(self, u: np.ndarray, v: np.ndarray, phi: np.ndarray, dt: float) -> None:
+        """Stage 5: ``u -= dt G phi`` in place."""
+
+    @abstractmethod
+    def pressure(
+        self, p_old: np.ndarray, phi: np.ndarray, div: np.ndarray, beta: float
+    ) -> np.ndarray:
+        """Stage 6: ``p^{n+1/2} = p^{n-1/2} + phi - beta L_p phi`` with zero mean."""
+
+    @abstractmethod
+    def courant(self, s: FlowState, dt: float) -> tuple[float, tuple[float, float]]:
+        """Largest cell Courant number and its cell centre ``(x, y)``; ``inf`` if not finite."""
+
+    @abstractmethod
+    def integrals(self, s: FlowState) -> tuple[float, float, float]:
+        """``(kinetic energy, max |div u|, max speed)`` (``L^4/T^2``, ``1/T``, ``L/T``)."""
 
     def provisional(self, ex: Explicit, beta: float) -> tuple[np.ndarray, np.ndarray]:
         """Explicit provisional velocity ``u^n + dt (AB2(H) - G p) + 2 beta L u^n`` (``L/T``)."""
