@@ -81,6 +81,10 @@ class Explicit:
     lu, lv : ndarray or None
         Laplacians of ``u^n``, ``v^n`` where the backend forms the
         provisional velocity from them later, else None.
+    keep : tuple
+        Arrays the backend keeps to the end of the step, released with this
+        object (the NumPy backend: its temporaries then free together, and
+        the next step reuses their memory instead of faulting in new pages).
     """
 
     rhs_u: np.ndarray | None
@@ -91,6 +95,7 @@ class Explicit:
     vhat: np.ndarray | None = None
     lu: np.ndarray | None = None
     lv: np.ndarray | None = None
+    keep: tuple = ()
 
 
 def ab2_weights(s: FlowState, dt: float) -> tuple[float, float]:
@@ -218,9 +223,10 @@ class NumpyStages(Stages):
         rhs_v = self._explicit_rhs(cv, s.hv_prev, s.v, lv, a1, a0, dt, c)
         add_gradient_x(m, s.p, rhs_u, -dt * c, bc.periodic_x)
         add_gradient_y(m, s.p, rhs_v, -dt * c, bc.periodic_y)
+        keep = (up, vp, uv, lu, lv, rhs_u, rhs_v)
         if hook:
-            return Explicit(rhs_u, rhs_v, cu, cv, lu=lu, lv=lv)
-        return Explicit(rhs_u, rhs_v, cu, cv)
+            return Explicit(rhs_u, rhs_v, cu, cv, lu=lu, lv=lv, keep=keep)
+        return Explicit(rhs_u, rhs_v, cu, cv, keep=keep)
 
     @staticmethod
     def _explicit_rhs(conv, conv_prev, u, lap, a1, a0, dt, c) -> np.ndarray:
@@ -243,6 +249,7 @@ class NumpyStages(Stages):
         """``rhs += scale f`` for both components (``scale = -dt/beta``)."""
         ex.rhs_u += scale * fu
         ex.rhs_v += scale * fv
+        ex.keep += (fu, fv)
 
     def helmholtz_solvers(self) -> tuple:
         """The factorised Helmholtz solvers of ``u`` and ``v``."""
