@@ -13,25 +13,36 @@ No ``fastmath``: the operations are not reordered or contracted.
 
 from __future__ import annotations
 
+import importlib
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 
+
+def _missing_numba(*_args: Any, **_kwargs: Any) -> Callable[[Callable[..., Any]], Any]:
+    """Stand-in for :func:`numba.njit` when Numba is missing: calls raise ImportError."""
+
+    def decorate(func: Callable[..., Any]) -> Callable[..., Any]:
+        def missing(*_a: Any, **_k: Any) -> Any:
+            raise ImportError(f'{func.__name__} needs Numba: pip install "nhswim[fast]"')
+
+        missing.__name__ = missing.__qualname__ = func.__name__
+        missing.__doc__ = func.__doc__
+        return missing
+
+    return decorate
+
+
+# imported by name so that Numba's typed overloads of ``njit`` (which do not
+# take options as ``**kwargs``) do not stand between the kernels and mypy
 try:
-    from numba import njit, prange
+    _numba: Any = importlib.import_module("numba")
 except ImportError:  # importable without Numba (docs, doctests); the kernels then refuse
-    prange = range
+    _numba = None
 
-    def njit(*_args, **_kwargs):
-        """Stand-in for :func:`numba.njit` when Numba is missing: calls raise ImportError."""
-
-        def decorate(func):
-            def missing(*_a, **_k):
-                raise ImportError(f'{func.__name__} needs Numba: pip install "nhswim[fast]"')
-
-            missing.__name__ = missing.__qualname__ = func.__name__
-            missing.__doc__ = func.__doc__
-            return missing
-
-        return decorate
+njit: Callable[..., Any] = _missing_numba if _numba is None else _numba.njit
+prange: Callable[..., Any] = range if _numba is None else _numba.prange
 
 
 _JIT = {"cache": True, "nogil": True}

@@ -30,6 +30,7 @@ pressure.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -68,8 +69,10 @@ class FastParts:
         self.area = np.ascontiguousarray(m.area, dtype=float)
         self.area_sum = float(self.area.sum())
         method = sv._method
-        self.poisson = make_fast_solver(*sv.opp, 0.0, method=method)
-        self.helm_u = self.helm_v = None
+        opx, opy = sv.opp
+        self.poisson = make_fast_solver(opx, opy, 0.0, method=method)
+        self.helm_u: Any = None
+        self.helm_v: Any = None
         self._method = method
         self.dt_factored: float | None = None
         self.threads = None
@@ -80,8 +83,9 @@ class FastParts:
             return
         shift = -2.0 / (sv.nu * dt)
         if self.helm_u is None:
-            self.helm_u = make_fast_solver(*sv.opu, shift, method=self._method)
-            self.helm_v = make_fast_solver(*sv.opv, shift, method=self._method)
+            (ux, uy), (vx, vy) = sv.opu, sv.opv
+            self.helm_u = make_fast_solver(ux, uy, shift, method=self._method)
+            self.helm_v = make_fast_solver(vx, vy, shift, method=self._method)
         else:
             self.helm_u.set_shift(shift)
             self.helm_v.set_shift(shift)

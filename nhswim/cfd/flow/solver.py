@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -56,6 +57,16 @@ __all__ = ["FlowState", "Solver", "BodyForce", "Inflow"]
 BodyForce = Callable[[float, float, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 #: Inflow speed: a constant or a function of time (``L/T``).
 Inflow = float | Callable[[float], float]
+
+
+@dataclass(frozen=True)
+class _Constant:
+    """A constant inflow ``U`` (``L/T``) as a function of time."""
+
+    value: float
+
+    def __call__(self, t: float) -> float:
+        return self.value
 
 
 @dataclass
@@ -251,6 +262,7 @@ class Solver:
         self.cfl, self.fourier, self.fixed_dt = float(cfl), fourier, dt
         self.dt_max, self.cfl_max = dt_max, float(cfl_max)
         self.body_force = body_force
+        self._inflow: Callable[[float], float]
         self.set_inflow(inflow)
         self.m = GridMetrics(grid)
         self.opu = bc.operators_u(grid)
@@ -258,7 +270,9 @@ class Solver:
         self.opp = bc.operators_p(grid)
         self.poisson = make_solver(*self.opp, 0.0, method=pressure_solver)
         self._method = pressure_solver
-        self.helm_u = self.helm_v = None
+        # the Crank-Nicolson solvers, built for the first step's size
+        self.helm_u: Any = None
+        self.helm_v: Any = None
         self._dt_factored: float | None = None
         self.su = slice(None, -1) if bc.periodic_x else slice(1, -1)
         self.sv = slice(None, -1) if bc.periodic_y else slice(1, -1)
@@ -294,7 +308,7 @@ class Solver:
             val = float(inflow)
             if not math.isfinite(val):
                 raise ValueError(f"inflow = {inflow!r} is not a finite number")
-            self._inflow = lambda t, _v=val: _v
+            self._inflow = _Constant(val)
 
     def inflow_at(self, t: float) -> float:
         """Inflow speed at time ``t`` (0 when the west side is not an inflow)."""

@@ -171,6 +171,9 @@ class Stages(ABC):
 
     def provisional(self, ex: Explicit, beta: float) -> tuple[np.ndarray, np.ndarray]:
         """Explicit provisional velocity ``u^n + dt (AB2(H) - G p) + 2 beta L u^n`` (``L/T``)."""
+        assert (
+            ex.uhat is not None and ex.vhat is not None
+        )  # formed by this backend's explicit stage
         return ex.uhat, ex.vhat
 
     def helmholtz(self, ex: Explicit, u_star: np.ndarray, v_star: np.ndarray) -> None:
@@ -182,6 +185,7 @@ class Stages(ABC):
         sv = self.sv
         bc, su, sv_ = sv.bc, sv.su, sv.sv
         helm_u, helm_v = self.helmholtz_solvers()
+        assert ex.rhs_u is not None and ex.rhs_v is not None  # consumed only here
         ru = ex.rhs_u[su]
         bc.implicit_terms_u(*sv.opu, u_star, ru, -1.0)
         self.solve_helmholtz(helm_u, ru, u_star[su])
@@ -243,6 +247,8 @@ class NumpyStages(Stages):
 
     def provisional(self, ex: Explicit, beta: float) -> tuple[np.ndarray, np.ndarray]:
         """Explicit provisional velocity ``u^n + dt (AB2(H) - G p) + 2 beta L u^n`` (``L/T``)."""
+        assert ex.rhs_u is not None and ex.rhs_v is not None
+        assert ex.lu is not None and ex.lv is not None  # formed by the NumPy explicit stage
         return ex.rhs_u * (-beta) + beta * ex.lu, ex.rhs_v * (-beta) + beta * ex.lv
 
     def add_forcing(self, ex: Explicit, fu: np.ndarray, fv: np.ndarray, scale: float) -> None:
