@@ -15,6 +15,11 @@ Two implementations of the same fractional-step scheme exist:
     step (not bit for bit).  Needs the optional extra ``nhswim[fast]``
     (``pip install "nhswim[fast]"``, which installs Numba).
 
+The modules of this sub-package: ``fast`` (the compiled stages of the
+step), ``fast_poisson`` (the compiled elliptic solvers), ``_kernels`` (the
+Numba kernels themselves) and ``bench`` (the cost of a step on a benchmark
+grid, :func:`~nhswim.cfd.bench_step`).
+
 A run resumed from its checkpoint is bit-identical to an uninterrupted one
 when both use the same backend; resumed on the other backend it continues
 correctly but differs from the uninterrupted run by round-off (run folders

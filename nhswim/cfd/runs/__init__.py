@@ -1,5 +1,7 @@
 """Run control: the case registry, run folders, checkpoints, series and snapshots.
 
+- :mod:`~nhswim.cfd.runs.registry` -- the case names and option ranges,
+  without the solver (the command line builds its parser from them);
 - :mod:`~nhswim.cfd.runs.cases` -- the named flow cases and their
   configurations;
 - :mod:`~nhswim.cfd.runs.stepper` -- the contract of what the run loop
