@@ -60,8 +60,6 @@ from typing import overload
 
 import numpy as np
 
-from nhswim.cfd.flow.boundary import BoundaryConditions
-from nhswim.cfd.flow.grid import Grid
 from nhswim.cfd.flow.solver import FlowState, Solver
 from nhswim.cfd.immersed.coupling import ImmersedFlow, make_coupling
 from nhswim.cfd.immersed.motion import DOFS, FreeMotion, Kinematics, Motion, PrescribedMotion
@@ -626,16 +624,6 @@ class ImmersedCase(Stepper):
     def solver(self) -> Solver:
         """The flow solver (its body-force hook is the immersed boundary)."""
         return self._solver
-
-    @property
-    def grid(self) -> Grid:
-        """The solver's grid."""
-        return self._solver.grid
-
-    @property
-    def bc(self) -> BoundaryConditions:
-        """The solver's boundary conditions."""
-        return self._solver.bc
 
     @property
     def bodies(self) -> list[Body]:

@@ -63,8 +63,6 @@ import math
 import numpy as np
 
 from nhswim.cfd.errors import CFDError
-from nhswim.cfd.flow.boundary import BoundaryConditions
-from nhswim.cfd.flow.grid import Grid
 from nhswim.cfd.flow.solver import FlowState, Solver
 from nhswim.cfd.immersed.ibm import BodyLoad, ImmersedBoundary
 from nhswim.cfd.immersed.motion import FreeMotion
@@ -493,16 +491,6 @@ class ImmersedFlow(Stepper):
     def solver(self) -> Solver:
         """The flow solver (its body-force hook is the immersed boundary)."""
         return self._solver
-
-    @property
-    def grid(self) -> Grid:
-        """The solver's grid."""
-        return self._solver.grid
-
-    @property
-    def bc(self) -> BoundaryConditions:
-        """The solver's boundary conditions."""
-        return self._solver.bc
 
     # ---- time step ------------------------------------------------------------
     def body_speed(self, t: float) -> float:

@@ -103,14 +103,14 @@ class Stepper(Protocol):
         """The flow solver underneath (a bare :class:`~nhswim.cfd.Solver`: itself)."""
 
     @property
-    @abstractmethod
     def grid(self) -> Grid:
-        """The staggered grid of the flow."""
+        """The staggered grid of the flow (by default the solver's)."""
+        return self.solver.grid
 
     @property
-    @abstractmethod
     def bc(self) -> BoundaryConditions:
-        """The boundary conditions of the four sides."""
+        """The boundary conditions of the four sides (by default the solver's)."""
+        return self.solver.bc
 
     # ---- stepping ------------------------------------------------------------------
     @abstractmethod

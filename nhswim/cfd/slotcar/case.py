@@ -37,7 +37,7 @@ import numpy as np
 import pandas as pd
 
 from nhswim.cfd.flow.boundary import BoundaryConditions
-from nhswim.cfd.flow.grid import RESOLUTIONS, Grid, slot_car_grid
+from nhswim.cfd.flow.grid import RESOLUTIONS, slot_car_grid
 from nhswim.cfd.flow.solver import FlowState, Solver
 from nhswim.cfd.runs._runfolder import atomic_write
 from nhswim.cfd.runs.stepper import Stepper
@@ -302,16 +302,6 @@ class SlotCarCase(Stepper):
     def solver(self) -> Solver:
         """The flow solver (its body-force hook is the fin's immersed boundary)."""
         return self._solver
-
-    @property
-    def grid(self) -> Grid:
-        """The solver's grid."""
-        return self._solver.grid
-
-    @property
-    def bc(self) -> BoundaryConditions:
-        """The solver's boundary conditions."""
-        return self._solver.bc
 
     def initial_state(self) -> FlowState:
         """Uniform stream at the initial speed."""
