@@ -1,69 +1,18 @@
 """Named flow cases: a JSON-serialisable configuration turned into a solver and a state.
 
-A case configuration is a plain ``dict`` (so that it can be stored in run
-folders and checkpoints and compared on resume).  :func:`case_config` fills in
-the defaults and validates it; :func:`build_case` returns the stepper (a
-:class:`~nhswim.cfd.runs.stepper.Stepper`, for a case without bodies the
-:class:`~nhswim.cfd.flow.solver.Solver` itself) and the initial
-:class:`~nhswim.cfd.flow.solver.FlowState`.
+:func:`case_config` fills in the defaults of a named case (:data:`CASES`:
+``taylor-green``, ``taylor-green-box``, ``cavity``, ``channel``, and on the
+cylinder domain ``cylinder``, ``oscillating-cylinder``, ``pitching-plate``)
+and validates it; the result is a plain ``dict`` that run folders and
+checkpoints store.  :func:`build_case` returns its stepper (the bare
+:class:`~nhswim.cfd.flow.solver.Solver`, or an
+:class:`~nhswim.cfd.immersed.config.ImmersedCase` for a case with bodies) and
+the initial :class:`~nhswim.cfd.flow.solver.FlowState`.  Cases with bodies
+use lengths in diameters or chords ``D``, velocities in ``U``,
+``Re = U D / nu``.
 
-Cases (:data:`CASES`):
-
-``taylor-green``
-    Decaying vortex array ``u = sin x cos y e^{-2 nu t}``,
-    ``v = -cos x sin y e^{-2 nu t}`` on the periodic square ``[0, 2 pi]^2``.
-``taylor-green-box``
-    One cell of the same vortex in the free-slip box ``[0, pi]^2`` on a grid
-    stretched in both directions (``stretch`` sets the clustering): the wall,
-    Neumann-pressure and stretched-grid paths.
-``cavity``
-    Lid-driven unit square, lid speed 1 on the north wall, ``Re = 1/nu``,
-    walls clustered by ``stretch``; starts from rest.
-``channel``
-    Uniform inflow ``U(t) = U0 (1 + a sin(2 pi t / period))`` on the west (or
-    a tabulated history ``inflow_history = [[t0, U0], [t1, U1], ...]``,
-    interpolated linearly and held constant outside), convective outflow on
-    the east and free-slip sides, with a Lamb-Oseen vortex released at
-    ``(0.8, 0)``; tests mass conservation and the outflow.  With
-    ``resolution`` set to a name of :data:`nhswim.cfd.flow.grid.RESOLUTIONS` the
-    slot-car domain and grid are used instead (the vortex is then at the
-    anchor, the future place of the body).  It may carry ``bodies`` (a list of
-    body descriptions, :func:`nhswim.cfd.body_config`); it then starts from the
-    uniform stream without the vortex.
-
-Cases with immersed bodies on the cylinder domain of :mod:`nhswim.cfd.verification.cylinder`
-(lengths in diameters or chords ``D``, velocities in ``U``, ``Re = U D / nu``;
-``resolution`` is a name of
-:data:`~nhswim.cfd.verification.cylinder.CYLINDER_RESOLUTIONS` or cells per ``D``):
-
-``cylinder``
-    Fixed cylinder of diameter 1 in a uniform stream ``inflow`` (default 1).
-    To start shedding early, the cylinder spins once, smoothly,
-    ``Omega(t) = (2 kick U / D) sin^2(pi (t - kick_start) / kick_time)`` for
-    ``kick_start <= t <= kick_start + kick_time`` (peak surface speed
-    ``kick U``; defaults 0.25 U from 2 to 4 D/U, the perturbation of
-    :func:`nhswim.cfd.verification.immersed.cylinder_flow`), then stays at rest, turned
-    by ``kick kick_time U / D`` rad; ``kick = 0`` switches it off.
-    ``motion`` (a motion description) replaces the fixed cylinder by a
-    moving or free one (towed, harmonic, free...), with ``inflow = 0`` for
-    fluid at rest; the kick is then off.
-``oscillating-cylinder``
-    In-line oscillation in fluid at rest (Dutsch et al. 1998):
-    ``x(t) = -A sin(2 pi t / T)`` with ``U_max = 1``, ``KC = U_max T / D``
-    (option ``kc``, default 5), so ``T = KC`` and ``A = KC / (2 pi)``.
-``pitching-plate``
-    Flat plate with rounded ends (chord 1, ``thickness`` 0.1 of the chord)
-    in the stream ``inflow``, pitching about the point ``pivot`` (fraction of
-    the chord from the leading edge, default 0.25) at the origin:
-    ``theta(t) = amplitude sin(2 pi frequency t)`` (defaults 0.3 rad, 0.5 U/D).
-
-The bodies of these cases are stored in the configuration (``bodies``,
-derived from the options above), with ``coupling`` (for free bodies,
-``"explicit"`` or ``{"coupling": "subiterations", ...}``) and ``ib_width``
-(smoothing half-width of the solid fraction in cells).  :func:`build_case`
-returns an :class:`~nhswim.cfd.immersed.config.ImmersedCase` for a case with
-bodies: it steps through :class:`~nhswim.cfd.immersed.coupling.ImmersedFlow` and is a
-:class:`~nhswim.cfd.runs.stepper.Stepper` like the bare solver.
+The cases and their options are described in the CFD documentation, page
+``running`` (section "Cases").
 """
 
 from __future__ import annotations
