@@ -1,58 +1,16 @@
 """Compute backend of the CFD solver: the NumPy reference or compiled (Numba) kernels.
 
-Two implementations of the same fractional-step scheme exist:
-
-``"numpy"``
-    The reference: every stencil a sequence of whole-array NumPy operations,
-    the elliptic solves of :mod:`nhswim.cfd.flow.poisson`.  Always available; its
-    results do not depend on whether Numba is installed.
-``"numba"``
-    Fused compiled kernels (:mod:`nhswim.cfd.backend.fast`): the explicit
-    convection-diffusion terms in one pass per velocity component, the
-    projection and pressure update in a few passes, the batched tridiagonal
-    (Thomas) sweeps as compiled loops, and elliptic solves whose transform is
-    chosen per axis by cost.  It agrees with the NumPy path to round-off per
-    step (not bit for bit).  Needs the optional extra ``nhswim[fast]``
-    (``pip install "nhswim[fast]"``, which installs Numba).
-
-The modules of this sub-package: ``fast`` (the compiled stages of the
-step), ``fast_poisson`` (the compiled elliptic solvers), ``_kernels`` (the
-Numba kernels themselves) and ``bench`` (the cost of a step on a benchmark
-grid, :func:`~nhswim.cfd.bench_step`).
-
-A run resumed from its checkpoint is bit-identical to an uninterrupted one
-when both use the same backend; resumed on the other backend it continues
-correctly but differs from the uninterrupted run by round-off (run folders
-do not record the backend).
-
-**The setting.**  The environment variable ``NHSWIM_CFD_BACKEND`` (``numpy``,
-``numba`` or ``auto``; default ``auto``: Numba when it can be imported, NumPy
-otherwise) gives the initial value; :func:`set_backend` changes it in a
-running process.  A :class:`~nhswim.cfd.flow.solver.Solver` reads the setting when
-it is built and keeps it in its ``backend`` attribute (which may also be
-assigned, ``"numpy"`` or ``"numba"``).
-
-**Threads.**  ``NHSWIM_CFD_THREADS`` or :func:`set_threads` sets the
-threads of the compiled kernels and of the :mod:`scipy.fft` transforms of the
-``"numba"`` backend, and, through ``threadpoolctl`` (installed with the
-extra), of the BLAS behind its dense eigenvector transforms (the NumPy path
-reads ``NHSWIM_CFD_THREADS`` for its transforms as before and leaves BLAS at
-its own ``OPENBLAS_NUM_THREADS`` / ``OMP_NUM_THREADS``).  The default is **one**
-thread: on a machine whose cores are all busy (the shared development machine,
-or several runs side by side) every parallel region waits for a descheduled
-worker, which was measured to make a step 2 to 10 times slower, not faster;
-on a quiet machine ``NHSWIM_CFD_THREADS=2`` (or more) lets the kernels use the
-other cores (see the performance page).  ``OMP_WAIT_POLICY`` defaults to
-``PASSIVE`` before the first kernel call (Numba's OpenMP workers sleep
-between parallel regions instead of spinning; spinning workers on busy cores
-made a step 30 times slower).  The result of a step does not depend
-on the thread count (every thread writes its own cells; no reduction is
-split between threads).
-
-**Compilation.**  The kernels are compiled on their first call and cached on
-disk (Numba's ``cache=True``, next to the package or in
-``NUMBA_CACHE_DIR``), so only the first process after an installation pays
-the compile time (measured on the performance page).
+``"numpy"`` is the reference (whole-array NumPy stencils, the elliptic
+solves of :mod:`nhswim.cfd.flow.poisson`); ``"numba"`` runs fused compiled
+kernels (optional extra ``nhswim[fast]``) and agrees with it to round-off.
+:func:`set_backend` / :func:`get_backend` (environment ``NHSWIM_CFD_BACKEND``:
+``numpy``, ``numba`` or ``auto``) choose it; a solver reads the choice when
+it is built.  :func:`set_threads` / :func:`get_threads` (``NHSWIM_CFD_THREADS``,
+default one thread) set the threads.  Modules: ``fast`` (compiled stages of
+the step), ``fast_poisson`` (compiled elliptic solvers), ``_kernels`` (the
+Numba kernels) and ``bench`` (:func:`~nhswim.cfd.bench_step`).  The backends,
+threads and compilation cache are described in the CFD documentation, page
+``performance`` (section "Two backends: before and after").
 
 Examples
 --------
