@@ -2,57 +2,17 @@
 
 :class:`ImmersedFlow` joins a :class:`~nhswim.cfd.flow.solver.Solver`, its
 :class:`~nhswim.cfd.immersed.ibm.ImmersedBoundary` and the bodies: each step moves
-the bodies (outside the flow step), forces the flow towards them, and
-records the fluid load on every body.
+the bodies, forces the flow towards them, and records the fluid load on every
+body (per unit density and depth), by default from the momentum of the fluid
+fields inside the body (Kempe & Fröhlich 2012); ``interior="rigid"`` keeps
+the rigid-body form.  Free bodies
+(:class:`~nhswim.cfd.immersed.motion.FreeMotion`) are advanced by a coupling
+scheme: :class:`ExplicitCoupling` (the paper's weak coupling, optionally
+added-mass corrected) or :class:`SubIterations` (strong coupling with
+Aitken's relaxation; ``tol`` is a velocity).
 
-The load on a body is the force that the fluid around it exerts on the region
-it covers (per unit density and depth): minus the forcing, plus the rate of
-change of the momentum of the fluid inside that region,
-
-.. math::
-
-    F = \\frac{1}{\\Delta t}\\Bigl(\\sum \\chi^{n+1} u^{n+1}\\,dV
-        - \\sum \\chi^n u^n\\,dV\\Bigr) - \\sum f\\,dV,
-
-the interior momentum taken from the velocity fields themselves (Kempe &
-Fröhlich 2012, their "direct" evaluation) rather than from the rigid-body
-acceleration, ``sum chi a_b dV`` (Uhlmann 2005,
-:meth:`~nhswim.cfd.immersed.ibm.ImmersedBoundary.load`).  The two agree once the
-interior moves rigidly, but only the first contains the pressure of the
-step itself: the projection after the forcing leaves the interior slightly
-non-rigid (by ``dt grad phi``), and the rigid form sees that pressure only a
-step later.  With the field form the body and the fluid outside it exchange
-momentum exactly, and free bodies stay stable for much lighter bodies (the
-``interior`` option keeps the rigid form for comparison).
-
-Free bodies (:class:`~nhswim.cfd.immersed.motion.FreeMotion`) are advanced by a
-coupling scheme:
-
-:class:`ExplicitCoupling`
-    The paper's weak coupling: the accelerations over step ``n -> n+1`` come
-    from the load of step ``n`` (explicit Euler in the velocity), one flow
-    step per step.  Unstable for bodies light against the fluid they move.
-    With an ``added_mass`` estimate ``M_a`` it becomes an added-mass
-    corrected explicit scheme, ``(m + M_a) a_{n+1} = F_n + F_ext + M_a a_n``:
-    the same fixed point, still one flow step per step, stable for much
-    lighter bodies (the idea of the added-mass partitioned schemes of Banks,
-    Henshaw & Schwendeman and of the fictitious added mass of Lacis, Taira &
-    Bagheri, in their simplest diagonal form).
-:class:`SubIterations`
-    Strong coupling: the step is repeated with the accelerations corrected by
-    the load it produced, ``a_{k+1} = a_k + w_k r_k`` on the residual
-    ``r_k = M^-1 (F(a_k) + F_ext) - a_k``, with Aitken's dynamic relaxation
-    ``w_{k+1} = -w_k r_k.(r_{k+1} - r_k)/|r_{k+1} - r_k|^2`` (Kuttler & Wall
-    2008), until ``|r| dt`` is below ``tol`` (velocity units).  The first
-    guess is the last accepted acceleration and the first factor the last
-    accepted one, so a smooth run needs about two flow steps per step.
-
-References
-----------
-Kempe, T. & Fröhlich, J. (2012) An improved immersed boundary method with
-direct forcing for the simulation of particle laden flows. J. Comput. Phys.
-231, 3663-3684.  Uhlmann, M. (2005) J. Comput. Phys. 209, 448-476.
-Küttler, U. & Wall, W. A. (2008) Comput. Mech. 43, 61-72.
+The load and the coupling schemes are described in the CFD documentation,
+page ``free_bodies``, with their references.
 """
 
 from __future__ import annotations
