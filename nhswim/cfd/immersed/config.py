@@ -1,55 +1,18 @@
 """Immersed bodies as plain data, and the stepper of a case that has them.
 
-A case configuration (:mod:`nhswim.cfd.runs.cases`) carries its bodies as a list
-of JSON-serialisable dictionaries, so that they are stored in run folders and
-checkpoints and compared on resume.  One body is::
+A case configuration (:mod:`nhswim.cfd.runs.cases`) carries its bodies as a
+list of JSON-serialisable dictionaries (stored in run folders and checkpoints,
+compared on resume), each with a ``name``, a ``shape`` (what
+:meth:`nhswim.cfd.immersed.shapes.Shape.to_dict` writes), a ``motion`` (one of
+:data:`MOTION_KINDS`: ``fixed``, ``towed``, ``harmonic``, ``rotating``,
+``spin_pulse``, ``free``) and optionally ``reference_length`` and
+``reference_speed``.  ``position`` is the pivot in the grid frame, ``theta``
+the orientation in radians, anticlockwise.  :class:`ImmersedCase` is what
+:func:`nhswim.cfd.runs.cases.build_case` returns for a case with bodies: a
+stepper through :class:`~nhswim.cfd.immersed.coupling.ImmersedFlow`.
 
-    {"name": "cylinder",
-     "shape": {"shape": "circle", "radius": 0.5, "centre": [0.0, 0.0]},
-     "motion": {"kind": "fixed", "position": [0.0, 0.0], "theta": 0.0},
-     "reference_length": 1.0, "reference_speed": 1.0}
-
-``shape`` is what :meth:`nhswim.cfd.immersed.shapes.Shape.to_dict` writes (and
-:func:`nhswim.cfd.immersed.shapes.shape_from_dict` reads).  ``reference_length`` and
-``reference_speed`` (optional, both or neither) turn the loads into force
-coefficients in the time series.  ``motion`` is one of (:data:`MOTION_KINDS`;
-``position`` is the pivot, the body-frame origin, in the grid frame;
-``theta`` the orientation in radians, anticlockwise):
-
-``fixed``
-    ``position``, ``theta``.
-``towed``
-    Constant velocity: ``x(t) = x0 + U t``, ``y(t) = y0 + V t``;
-    ``velocity = [U, V]``.
-``harmonic``
-    Per degree of freedom ``q = (x, y, theta)``:
-    ``q_k(t) = q0_k + A_k sin(2 pi f_k t + phase_k)`` with lists of three
-    ``amplitude`` (length, length, radians), ``frequency`` (1/time; a single
-    number applies to all three) and ``phase`` (radians).
-``rotating``
-    ``theta(t) = theta0 + omega t`` about a fixed pivot.
-``spin_pulse``
-    A fixed pivot and a single smooth rotation pulse,
-    ``Omega(t) = omega sin^2(pi (t - start) / duration)`` for
-    ``start <= t <= start + duration`` and 0 otherwise (the body ends turned
-    by ``omega duration / 2``): the asymmetric start-up perturbation of the
-    ``cylinder`` case.
-``free``
-    :class:`~nhswim.cfd.immersed.motion.FreeMotion`: ``mass`` (``m / (rho depth)``,
-    L^2), ``inertia`` (``J / (rho depth)`` about the pivot, L^4), ``free``
-    (subset of ``["x", "y", "theta"]``), the initial ``position``, ``theta``,
-    ``velocity`` and ``omega``, a constant ``external_force`` ``[Fx, Fy]``
-    and ``external_moment`` (L^3/T^2 and L^4/T^2, per unit density and
-    depth), and optionally ``base``, a prescribed motion of this list for the
-    degrees of freedom that are not free.  How free bodies are coupled to the
-    flow is a case option (``coupling``), shared by all bodies of the case.
-
-All rates and accelerations of the prescribed kinds are exact closed forms.
-:class:`ImmersedCase` is what :func:`nhswim.cfd.runs.cases.build_case` returns for
-a case with bodies: it steps the flow through
-:class:`~nhswim.cfd.immersed.coupling.ImmersedFlow` and has the
-``step``/``choose_dt``/``diagnostics`` interface of
-:class:`~nhswim.cfd.flow.solver.Solver`, plus the body state a checkpoint needs.
+The body description and the motion kinds are described in the CFD
+documentation, page ``running`` (section "Cases with immersed bodies").
 """
 
 from __future__ import annotations
