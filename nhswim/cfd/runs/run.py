@@ -1,46 +1,18 @@
 """Run control: time series, snapshots, atomic checkpoints and bit-identical restart.
 
-A run lives in a folder::
+:func:`run_case` runs a case into a folder, :func:`resume` continues it from
+its newest checkpoint that verifies, :func:`run_status` reports its state and
+:func:`read_series` reads its time series.  A run folder holds ``config.json``,
+``status.json`` (state, process, heartbeat), ``series.csv`` (and optionally
+``series.parquet``), ``snapshots/snap_NNNNNNNN.nc`` (CF-1.8 NetCDF3 classic,
+cell centres) and ``checkpoints/chk_NNNNNNNN.npz`` with its ``.sha256`` and
+the pointer ``latest.json``.  Every file is moved into place with
+:func:`os.replace`; a resumed run continues bit-identically.  Snapshot
+writing and the fault rules live in ``_snapshots`` and ``_runfolder``.
 
-    config.json            the run's configuration (case options + run control)
-    status.json            state of the run, last step, process, heartbeat, config record
-    series.csv             integral quantities and body loads, one row per ``series_every`` steps
-    series.parquet         the same as Parquet, with ``series_parquet`` (needs pyarrow)
-    snapshots/snap_NNNNNNNN.nc   fields at cell centres, CF-1.8 NetCDF3 classic
-    checkpoints/chk_NNNNNNNN.npz checkpoint (NumPy .npz, no pickles)
-    checkpoints/chk_NNNNNNNN.npz.sha256  its SHA-256 (``sha256sum -c`` reads it)
-    checkpoints/latest.json      pointer to the newest checkpoint, its SHA-256, its config
-
-Snapshots are CF-1.8 NetCDF3 classic files written with
-:class:`scipy.io.netcdf_file` (the module ``nhswim.cfd.runs._snapshots``: a
-``time`` coordinate, cell centres ``x``, ``y`` with their cell edges as
-bounds, units and long names on every variable); xarray opens them with
-``xarray.open_dataset(path)`` and ParaView with its NetCDF CF reader.  With
-``snapshot_interval``, a snapshot is written at the first step at or past
-each output time ``k * snapshot_interval``: the steps are not shortened to
-land on it (that would make the time steps, and so the solution, depend on
-an output option), so each snapshot records its exact time (the ``time``
-coordinate) and the output time it stands for (``requested_time``).  The
-last step of a run, cut to land on ``t_end``, always writes one.
-With immersed bodies they also hold ``solid_fraction``, and checkpoints hold
-the body state (:meth:`~nhswim.cfd.immersed.config.ImmersedCase.state_dict`: the
-free bodies' state and the last loads, which the explicit coupling uses).
-
-Every file is written to a temporary name in the same folder and moved into
-place with :func:`os.replace`, so a killed process leaves either the old or
-the new file, never a truncated one.  A checkpoint's checksum file and the
-pointer are written only after the checkpoint is complete.
-
-Faults (rules in the module ``nhswim.cfd.runs._runfolder``; the docs page "Running
-cases, run folders and the command line" tells them in full): ``status.json``
-records the process and a heartbeat, so :func:`run_status` reports a killed
-run as ``interrupted``; :func:`resume` falls back to the newest checkpoint
-whose SHA-256 verifies (saying so, with the steps lost), scans the checkpoint
-files when ``latest.json`` is garbage, refuses a pointer to anything but a
-``chk_NNNNNNNN.npz`` in ``checkpoints/``, an edited ``config.json`` (the
-fields named) and a folder that a live process runs.
-A resumed run continues bit-identically to an uninterrupted one from the
-same checkpoint.
+The run folder, the snapshot files and the handling of killed runs, bad
+checkpoints and edited configurations are described in the CFD
+documentation, page ``running``.
 """
 
 from __future__ import annotations
