@@ -1,46 +1,16 @@
 """Immersed boundary: volume-fraction direct forcing on the staggered grid.
 
-Each velocity component lives on its own faces, so each gets its own solid
-fraction.  At a face of control volume ``dV = w_x w_y`` (the widths of the
-face's momentum cell) and local size ``h = sqrt(w_x w_y)`` the fraction is
-the smoothed Heaviside of the signed distance ``d`` of the face point,
+:class:`ImmersedBoundary` gives every body a solid fraction ``chi`` on each
+velocity component's faces (the smoothed Heaviside of the signed distance,
+half-width ``width`` local cells, default 1), evaluated only in a band near
+each body and recomputed each step for moving bodies.  Its direct forcing
+``f = chi (u_b - u_hat) / dt`` blends the provisional velocity towards the
+body velocity and enters through the solver's body-force hook.  Loads follow
+Uhlmann (2005): ``F = -sum f dV + sum chi a_b dV``, per unit density and
+depth (forces ``L^3/T^2``, moments ``L^4/T^2``).
 
-.. math::
-
-    \\chi(d) = \\tfrac12\\Bigl(1 - \\frac{d}{\\varepsilon}
-        - \\frac1\\pi \\sin\\frac{\\pi d}{\\varepsilon}\\Bigr),
-    \\qquad |d| < \\varepsilon = w h,
-
-1 deeper inside and 0 further out: the integral across the interface of a
-raised-cosine kernel of half-width ``eps`` (``w = width`` cells, default 1).
-For a planar interface it displaces exactly the volume of the sharp one
-(its first moment is that of the step), so the solid area seen by the grid,
-and hence the force, varies smoothly as a body slides through the cells; the
-same construction underlies the BDIM of Weymouth & Yue (2011) and the
-volume-of-fluid forcing of Yuan & Piomelli (2014).
-
-Direct forcing: with ``u_hat`` the provisional velocity after every explicit
-term of the step, the forcing
-
-.. math::  f = \\chi\\,(u_b - \\hat u)/\\Delta t
-
-blends the provisional velocity towards the body velocity ``u_b`` by the
-fraction, ``u_hat + dt f = (1 - chi) u_hat + chi u_b``.  It enters through
-the solver's body-force hook, so the Helmholtz and Poisson factorisations
-are untouched.
-
-Only near each body is anything computed: its grid-frame bounding box,
-widened by the smoothing half-width, picks a block of faces, and the signed
-distance is evaluated only where the body-frame coordinates fall inside the
-body's own box widened by ``eps`` (a band around the surface plus the thin
-interior).  Fractions are recomputed each step for moving bodies.
-
-Loads on a body (force per unit density and depth, ``L^3/T^2``) follow
-Uhlmann (2005): minus the forcing integrated over the body's faces, plus the
-rate of change of the momentum of the fluid inside the body, taken as the
-rigid-body acceleration integrated with the fraction:
-
-.. math::  F = -\\sum f\\,dV + \\sum \\chi\\,a_b\\,dV .
+The fraction, the forcing, the band and the loads are described in the CFD
+documentation, page ``ib_method``.
 """
 
 from __future__ import annotations
