@@ -1,45 +1,18 @@
 """Fast solvers for the separable elliptic problems of the fractional-step scheme.
 
-Both the pressure Poisson equation and the Crank-Nicolson Helmholtz
-equations have the form
+The pressure Poisson and Crank-Nicolson Helmholtz equations both read
+:math:`(D_x \\oplus D_y + \\sigma I)\\, x = r` with 1-D second-difference
+operators :math:`D_x, D_y` (:class:`~nhswim.cfd.flow.operators.Op1D`) and
+:math:`\\sigma` ``0`` (Poisson) or ``-2/(\\nu \\Delta t)`` (Helmholtz).  Each
+solver diagonalises once along one direction and factorises once along the
+other.  Every implementation follows the :class:`PressureSolver` interface
+(``solve``, ``name``, ``shape``); :func:`make_solver` picks ``"dct2"``,
+``"dst2"``, ``"dst1"``, ``"fft"``, ``"eig"``, ``"splu"`` or ``"spsolve"``
+by grid.  The singular all-Neumann or periodic Poisson problem is solved
+with its mean removed and its constant mode pinned.
 
-.. math:: (D_x \\oplus D_y + \\sigma I)\\, x = r,
-
-where :math:`D_x, D_y` are 1-D second-difference operators
-(:class:`~nhswim.cfd.flow.operators.Op1D`) and :math:`\\sigma` is ``0`` (Poisson)
-or ``-2/(\\nu \\Delta t)`` (Helmholtz).  The grid never changes, so the
-operator is diagonalised once along one direction and factorised once along
-the other; every solve reuses the factors.
-
-Every implementation follows the small :class:`PressureSolver` interface
-(``solve``, ``name``, ``shape``).  :func:`make_solver` picks one:
-
-* a direction uniform with the same kind of end at both ends (and an
-  FFT-friendly length): ``"dct2"``, ``"dst2"`` or ``"dst1"`` fast transform
-  along it (:mod:`scipy.fft`), batched tridiagonal (Thomas) along the other;
-* both directions stretched: ``"eig"``, dense eigenvectors along the shorter
-  direction (fast diagonalisation), Thomas along the other;
-* one direction periodic (uniform, FFT-friendly length): ``"fft"``, a real
-  FFT along the periodic direction, Thomas along the other (``"eig"``, dense
-  eigenvectors, where the length is not FFT-friendly);
-* both directions periodic: ``"fft"``, a 2-D real FFT and a diagonal solve
-  (``"eig"``, dense eigenvectors along both, where a length is not
-  FFT-friendly or with ``method="eig"``);
-* ``method="splu"``: sparse LU, factorised once;
-* ``method="spsolve"``: :func:`scipy.sparse.linalg.spsolve` on every call
-  (the benchmark's baseline).
-
-The singular all-Neumann (or periodic) Poisson problem is handled by
-removing the area-weighted mean of the right-hand side (the compatibility
-condition; it is round-off when the boundary fluxes balance) and pinning the
-constant mode, so the solution is unique and solves the original equations.
-On a doubly periodic uniform grid the FFT path drops the zero mode instead,
-which is the same projection (the cell areas are all equal) without a pass
-over the array.
-
-The eigenvalues of the uniform periodic second difference ``(f_{k-1} - 2 f_k
-+ f_{k+1}) / h^2`` of ``n`` nodes are ``-(4/h^2) sin^2(pi k/n)`` for the
-Fourier mode ``exp(2 pi i k j/n)`` (:func:`periodic_eigenvalues`).
+The choice of method and the singular problem are described in the CFD
+documentation, page ``scheme`` (section "Elliptic solvers").
 """
 
 from __future__ import annotations
