@@ -16,6 +16,7 @@ import tracemalloc
 
 import numpy as np
 
+from nhswim.cfd.flow._timers import _clock
 from nhswim.cfd.flow.boundary import BoundaryConditions
 from nhswim.cfd.flow.grid import Grid, stretched_axis, uniform_axis
 from nhswim.cfd.flow.solver import FlowState, Solver
@@ -190,10 +191,10 @@ def _time_method(grid: Grid, method: str, steps: int, rounds: int = 1) -> dict:
     best: tuple[float, float, dict[str, float]] | None = None
     for _ in range(rounds):  # the fastest round is the least disturbed by other load
         solver.timers.reset()
-        c1 = _clocks()
+        c1 = _clock()
         for _ in range(steps):
             solver.step(s, s.dt_prev)
-        wall_r, cpu_r = np.subtract(_clocks(), c1) / steps
+        wall_r, cpu_r = np.subtract(_clock(), c1) / steps
         if best is None or cpu_r < best[0]:
             best = (cpu_r, wall_r, dict(solver.timers.cpu))
     assert best is not None  # one round at least
@@ -231,11 +232,6 @@ def _time_method(grid: Grid, method: str, steps: int, rounds: int = 1) -> dict:
     tracemalloc.stop()
     out["peak_bytes_per_cell"] = peak / n
     return out
-
-
-def _clocks() -> tuple[float, float]:
-    """``(wall, cpu)``: wall-clock time and CPU time of this process (all threads), s."""
-    return time.perf_counter(), time.process_time()
 
 
 def bench_ib(
@@ -330,9 +326,9 @@ def bench_ib(
 
     def timed(func, key):
         def wrapped(*args, **kwargs):
-            c0 = _clocks()
+            c0 = _clock()
             out = func(*args, **kwargs)
-            acc[key] += np.subtract(_clocks(), c0)
+            acc[key] += np.subtract(_clock(), c0)
             return out
 
         return wrapped
@@ -349,16 +345,16 @@ def bench_ib(
     best_bare = np.full(2, np.inf)
     best: list = [None, None]
     for _ in range(rounds):
-        c0 = _clocks()
+        c0 = _clock()
         for _ in range(steps):
             bare.step(s_bare, dt)
-        best_bare = np.minimum(best_bare, np.subtract(_clocks(), c0) / steps)
+        best_bare = np.minimum(best_bare, np.subtract(_clock(), c0) / steps)
         for k in acc:
             acc[k][:] = 0.0
-        c0 = _clocks()
+        c0 = _clock()
         for _ in range(steps):
             case.step(s, dt)
-        per = np.subtract(_clocks(), c0) / steps
+        per = np.subtract(_clock(), c0) / steps
         for c in range(2):
             if best[c] is None or per[c] < best[c][0]:
                 best[c] = (per[c], {k: v[c] / steps for k, v in acc.items()})

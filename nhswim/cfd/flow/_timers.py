@@ -101,11 +101,3 @@ class _Timers:
         setattr(self, stage, getattr(self, stage) + (now[0] - w0))
         self.cpu[stage] += now[1] - c0
         self._mark = now
-
-    def add(self, marks: list[tuple[float, float]], stages: tuple[str, ...]) -> None:
-        """Add the intervals between successive clock ``marks`` to ``stages``."""
-        for k, name in enumerate(stages):
-            dw = marks[k + 1][0] - marks[k][0]
-            setattr(self, name, getattr(self, name) + dw)
-            self.cpu[name] += marks[k + 1][1] - marks[k][1]
-        self.steps += 1

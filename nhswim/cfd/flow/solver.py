@@ -49,12 +49,10 @@ from nhswim.cfd.flow.operators import (
     gradient_y,
 )
 from nhswim.cfd.flow.poisson import make_solver
+from nhswim.cfd.flow.stages import BodyForce  # re-exported: the hook's type
 
 __all__ = ["FlowState", "Solver", "BodyForce", "Inflow"]
 
-#: Body-force hook: ``f(t_new, dt, u_hat, v_hat) -> (fu, fv)`` with arrays of
-#: the shapes of ``u`` and ``v`` (acceleration units, ``L/T^2``), or None.
-BodyForce = Callable[[float, float, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 #: Inflow speed: a constant or a function of time (``L/T``).
 Inflow = float | Callable[[float], float]
 

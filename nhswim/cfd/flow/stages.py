@@ -48,7 +48,8 @@ from nhswim.cfd.flow.operators import (
 #: module imports this one).
 Solver = Any
 FlowState = Any
-#: The body-force hook ``f(t_new, dt, u_hat, v_hat) -> (fu, fv)`` (``L/T^2``).
+#: Body-force hook: ``f(t_new, dt, u_hat, v_hat) -> (fu, fv)`` with arrays of the
+#: shapes of ``u`` and ``v`` (acceleration units, ``L/T^2``).
 BodyForce = Callable[[float, float, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 __all__ = [
