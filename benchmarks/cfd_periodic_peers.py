@@ -212,6 +212,17 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--no-peer", action="store_true", help="skip jax-cfd")
     ap.add_argument("--csv", help="write the rows to this CSV file")
     args = ap.parse_args(argv)
+    checks = [
+        ("--n", all(8 <= n <= 4096 for n in args.n), "integers in [8, 4096]"),
+        ("--nu", math.isfinite(args.nu) and 0.0 < args.nu <= 100.0, "a number in (0, 100]"),
+        ("--t-end", math.isfinite(args.t_end) and 0.0 < args.t_end <= 1e3, "a number in (0, 1e3]"),
+        ("--threads", 1 <= args.threads <= 256, "an integer in [1, 256]"),
+        ("--repeat", 1 <= args.repeat <= 100, "an integer in [1, 100]"),
+        ("--method", args.method in ("auto", "eig"), "auto or eig"),
+    ]
+    for name, ok, allowed in checks:
+        if not ok:
+            ap.error(f"{name} must be {allowed}")
     _limit_threads(args.threads)
 
     import nhswim.cfd as ncfd
