@@ -157,36 +157,13 @@ def _heave() -> dict:
     return out
 
 
-@contextlib.contextmanager
-def _default_forcing(forcing: str):
-    """Make ``forcing`` the default of every ImmersedFlow built inside the block.
-
-    The moving-body studies build their flows themselves, without a forcing
-    argument; this runs them unchanged with either forcing.
-    """
-    from nhswim.cfd.immersed import coupling
-
-    original = coupling.ImmersedFlow.__init__
-
-    def init(self, solver, bodies, **kw):
-        kw.setdefault("forcing", forcing)
-        original(self, solver, bodies, **kw)
-
-    coupling.ImmersedFlow.__init__ = init  # type: ignore[method-assign]
-    try:
-        yield
-    finally:
-        coupling.ImmersedFlow.__init__ = original  # type: ignore[method-assign]
-
-
 def _moving() -> dict:
     from nhswim.cfd.verification.moving import accelerating_cylinder, galilean_check
 
     out: dict = {}
     for f in FORCINGS:
-        with _default_forcing(f):
-            g = galilean_check(100.0, 16, 4.0)
-            a = [accelerating_cylinder(n) for n in (16, 32)]
+        g = galilean_check(100.0, 16, 4.0, forcing=f)
+        a = [accelerating_cylinder(n, forcing=f) for n in (16, 32)]
         out[f] = {
             "towed_noise": g["noise_towed"],
             "towed_minus_fixed_late": g["max_diff_late"],
@@ -228,8 +205,8 @@ def _ripple() -> dict:
         rows = []
         for per_d in (16, 32):
             n, dt = vm._fixed_steps(t_end, 0.2 / per_d)
-            with _default_forcing(forcing), ctx():
-                _, flow, s = vm.towed_cylinder_setup(re, per_d, t_end, dt)
+            with ctx():
+                _, flow, s = vm.towed_cylinder_setup(re, per_d, t_end, dt, forcing=forcing)
                 box = (-(t_end + 1.5), 2.0, -2.0, 2.0)
                 t, cd, _, cd_cv = vm._drag_history(flow, s, n, dt, box=box)
             late = t > 1.5
@@ -284,8 +261,7 @@ def _cylinder() -> dict:
             out[f"re{re:g}_{res}"] = {k: r[k] for k in (*keep, *keep_re[re], "converged")}
             print(f"cylinder Re {re:g} {res}: C_D {r['cd_mean']:.4f}", file=sys.stderr)
     for per_d in (16, 32):
-        with _default_forcing("sharp"):
-            r = oscillating_cylinder(per_d, 6)
+        r = oscillating_cylinder(per_d, 6, forcing="sharp")
         out[f"kc5_{per_d}"] = {
             k: r[k] for k in ("per_d", "cells", "cd_last", "ci_last", "morison_rms")
         }

@@ -117,3 +117,23 @@ def test_bad_input_names_the_field():
         vm.pitching_plate(24, 1)
     with pytest.raises(ValueError, match="spacing"):
         vm.box_grid((-1, 1, -1, 1), (-0.5, 0.5, -0.5, 0.5), 0.0)
+    for run in (
+        vm.galilean_check,
+        vm.oscillating_cylinder,
+        vm.accelerating_cylinder,
+        vm.pitching_plate,
+    ):
+        with pytest.raises(
+            ValueError, match=r"^forcing = 'blunt' is not one of \('diffuse', 'sharp'\)"
+        ):
+            run(forcing="blunt")
+    with pytest.raises(ValueError, match="forcing"):
+        vm.towed_cylinder_setup(100.0, 8, 1.0, 0.01, forcing="blunt")
+
+
+def test_forcing_reaches_the_immersed_flow():
+    for forcing in ("diffuse", "sharp"):
+        _, flow, _ = vm.towed_cylinder_setup(100.0, 8, 1.0, 0.01, forcing=forcing)
+        assert flow.ib.forcing == forcing
+    _, flow, _ = vm.towed_cylinder_setup(100.0, 8, 1.0, 0.01)
+    assert flow.ib.forcing == "diffuse"

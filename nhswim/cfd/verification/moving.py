@@ -105,6 +105,14 @@ def _check_int(name: str, value, lo: int, hi: int) -> int:
     return int(value)
 
 
+def _check_forcing(forcing: str) -> str:
+    from nhswim.cfd.immersed.ibm import FORCINGS
+
+    if forcing not in FORCINGS:
+        raise ValueError(f"forcing = {forcing!r} is not one of {FORCINGS}")
+    return forcing
+
+
 def _check_pos(name: str, value, hi: float = math.inf) -> float:
     v = float(value)
     if not (0 < v < hi and math.isfinite(v)):
@@ -113,7 +121,9 @@ def _check_pos(name: str, value, hi: float = math.inf) -> float:
 
 
 # ---- 1. Galilean check ---------------------------------------------------------------------
-def towed_cylinder_setup(re: float, per_d: int, tow: float, dt: float, *, speed: float = 1.0):
+def towed_cylinder_setup(
+    re: float, per_d: int, tow: float, dt: float, *, speed: float = 1.0, forcing: str = "diffuse"
+):
     """Cylinder of diameter 1 towed at ``speed`` along ``-x`` through fluid at rest.
 
     The domain ``[-(tow + 10), 30] x [-15, 15]`` has free-slip walls on all
@@ -121,6 +131,21 @@ def towed_cylinder_setup(re: float, per_d: int, tow: float, dt: float, *, speed:
     uniform fine box ``[-(tow + 1), 4] x [-1.5, 1.5]`` holds the whole path
     of the cylinder (centre from 0 to ``-tow``) with the fixed case's fine
     box around it at every time.
+
+    Parameters
+    ----------
+    re : float
+        ``speed D / nu``.
+    per_d : int
+        Cells per diameter of the fine box.
+    tow : float
+        Tow distance in ``D``.
+    dt : float
+        Fixed time step.
+    speed : float
+        Towing speed.
+    forcing : {"diffuse", "sharp"}
+        Immersed-boundary forcing (:class:`~nhswim.cfd.ImmersedBoundary`).
 
     Returns
     -------
@@ -130,13 +155,14 @@ def towed_cylinder_setup(re: float, per_d: int, tow: float, dt: float, *, speed:
     from nhswim.cfd.flow.solver import Solver
     from nhswim.cfd.immersed.coupling import ImmersedFlow
 
+    forcing = _check_forcing(forcing)
     grid = box_grid((-(tow + 10.0), 30.0, -15.0, 15.0), (-(tow + 1.0), 4.0, -1.5, 1.5), 1.0 / per_d)
     bc = BoundaryConditions(west="slip", east="slip", south="slip", north="slip")
     solver = Solver(grid, bc, speed / re, dt=dt)
     motion = PrescribedMotion(
         x=lambda t: -speed * t, rates=lambda t: (-speed, 0.0, 0.0, 0.0, 0.0, 0.0)
     )
-    flow = ImmersedFlow(solver, [Body(Circle(0.5), motion, name="cylinder")])
+    flow = ImmersedFlow(solver, [Body(Circle(0.5), motion, name="cylinder")], forcing=forcing)
     state = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
     return solver, flow, state
 
@@ -180,6 +206,7 @@ def galilean_check(
     courant: float = 0.2,
     t_skip: float = 0.5,
     control_volume: bool = False,
+    forcing: str = "diffuse",
 ) -> dict:
     """Drag history of a towed cylinder against the fixed cylinder in a stream.
 
@@ -207,6 +234,8 @@ def galilean_check(
     control_volume : bool
         Also take the towed cylinder's drag from a control volume fixed in
         the grid around its whole path, ``[-(t_end + 1.5), 2] x [-2, 2]``.
+    forcing : {"diffuse", "sharp"}
+        Immersed-boundary forcing (:class:`~nhswim.cfd.ImmersedBoundary`) of all the cylinders.
 
     Returns
     -------
@@ -250,10 +279,11 @@ def galilean_check(
     per_d = _check_int("per_d", per_d, 8, 96)
     t_end = _check_pos("t_end", t_end, 40.0 + 1e-9)
     courant = _check_pos("courant", courant, 0.5 + 1e-12)
+    forcing = _check_forcing(forcing)
     n, dt = _fixed_steps(t_end, courant / per_d)
-    _, flow_f, s_f = cylinder_setup(re, per_d, dt=dt)
+    _, flow_f, s_f = cylinder_setup(re, per_d, dt=dt, forcing=forcing)
     t, cd_fixed = _drag_history(flow_f, s_f, n, dt)[:2]
-    _, flow_t, s_t = towed_cylinder_setup(re, per_d, t_end, dt)
+    _, flow_t, s_t = towed_cylinder_setup(re, per_d, t_end, dt, forcing=forcing)
     box = (-(t_end + 1.5), 2.0, -2.0, 2.0) if control_volume else None
     _, cd_towed, cd_reported, cd_cv = _drag_history(flow_t, s_t, n, dt, box=box)
     avg_f, avg_t = cell_average(cd_fixed, per_d, dt), cell_average(cd_towed, per_d, dt)
@@ -293,7 +323,7 @@ def galilean_check(
     if refined is not None:
         refined = _check_int("refined", refined, 8, 96)
         n2, dt2 = _fixed_steps(t_end, courant / refined)
-        _, flow_r, s_r = cylinder_setup(re, refined, dt=dt2)
+        _, flow_r, s_r = cylinder_setup(re, refined, dt=dt2, forcing=forcing)
         t2, cd2 = _drag_history(flow_r, s_r, n2, dt2)[:2]
         cd_r = np.interp(t, t2, cd2)
         out.update(
@@ -387,6 +417,7 @@ def oscillating_cylinder(
     courant: float = 0.25,
     half: float = 15.0,
     control_volume: bool = False,
+    forcing: str = "diffuse",
 ) -> dict:
     """In-line oscillating cylinder in fluid at rest (Dütsch et al. 1998).
 
@@ -411,6 +442,8 @@ def oscillating_cylinder(
         Half-width of the tank (diameters), at least ``3 + KC/(2 pi) + 2``.
     control_volume : bool
         Also take the force from a control volume fixed in the grid.
+    forcing : {"diffuse", "sharp"}
+        Immersed-boundary forcing (:class:`~nhswim.cfd.ImmersedBoundary`).
 
     Returns
     -------
@@ -454,6 +487,7 @@ def oscillating_cylinder(
     re = _check_pos("re", re, 1000.0 + 1e-9)
     kc = _check_pos("kc", kc, 20.0 + 1e-9)
     half = _check_pos("half", half, 100.0)
+    forcing = _check_forcing(forcing)
     if half < 3.0 + kc / (2 * math.pi) + 2.0:
         raise ValueError(
             f"half = {half!r} is too small for KC = {kc}: need at least "
@@ -477,7 +511,7 @@ def oscillating_cylinder(
         )
 
     motion = PrescribedMotion(x=lambda t: -amp * math.sin(omega * t), rates=rates)
-    flow = ImmersedFlow(solver, [Body(Circle(0.5), motion, name="cylinder")])
+    flow = ImmersedFlow(solver, [Body(Circle(0.5), motion, name="cylinder")], forcing=forcing)
     s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
     n = n_per * periods
     t, fx, fy, fcv, frep = (np.zeros(n + 1) for _ in range(5))
@@ -555,6 +589,7 @@ def accelerating_cylinder(
     t_end: float = 1.5,
     re: float = 100.0,
     courant: float = 0.2,
+    forcing: str = "diffuse",
 ) -> dict:
     """Cylinder accelerated from rest along ``-x`` in fluid at rest: forcing vs control volume.
 
@@ -579,6 +614,8 @@ def accelerating_cylinder(
     courant : float
         Target ``u_max dt / dx`` of the fixed step; the acceleration must
         span more than ten steps.
+    forcing : {"diffuse", "sharp"}
+        Immersed-boundary forcing (:class:`~nhswim.cfd.ImmersedBoundary`).
 
     Returns
     -------
@@ -621,6 +658,7 @@ def accelerating_cylinder(
     t_accel = _check_pos("t_accel", t_accel, 10.0)
     t_end = _check_pos("t_end", t_end, 10.0)
     re = _check_pos("re", re, 1000.0 + 1e-9)
+    forcing = _check_forcing(forcing)
     if 0.5 * accel * t_accel**2 + accel * t_accel * max(0.0, t_end - t_accel) > 1.9:
         raise ValueError(
             "accel, t_accel, t_end move the cylinder more than 1.9 D; the tank's "
@@ -640,7 +678,9 @@ def accelerating_cylinder(
         return (-accel * min(t, t_accel), 0.0, 0.0, -accel if t < t_accel else 0.0, 0.0, 0.0)
 
     flow = ImmersedFlow(
-        solver, [Body(Circle(0.5), PrescribedMotion(x=x, rates=rates), name="cylinder")]
+        solver,
+        [Body(Circle(0.5), PrescribedMotion(x=x, rates=rates), name="cylinder")],
+        forcing=forcing,
     )
     s = solver.state_from_functions(lambda x, y: 0 * x, lambda x, y: 0 * x)
     cv = _control_volume(flow, (-2.5, 1.5, -1.25, 1.25))
@@ -762,6 +802,7 @@ def pitching_plate(
     re: float = 500.0,
     courant: float = 0.25,
     last: int | None = None,
+    forcing: str = "diffuse",
 ) -> dict:
     """Flat plate with rounded ends pitching about its leading-edge centre.
 
@@ -794,6 +835,8 @@ def pitching_plate(
         plus the trailing-edge speed plus ``U_ref``.
     last : int, optional
         Cycles over which the ``*_change`` entries are taken.
+    forcing : {"diffuse", "sharp"}
+        Immersed-boundary forcing (:class:`~nhswim.cfd.ImmersedBoundary`).
 
     Returns
     -------
@@ -845,6 +888,7 @@ def pitching_plate(
     if cycles < 2:
         raise ValueError(f"cycles = {cycles!r} is not in the allowed range [2, 100]")
     last = min(4, cycles - 1) if last is None else _check_int("last", last, 1, cycles - 1)
+    forcing = _check_forcing(forcing)
     omega = 2 * math.pi / period
     u_ref = speed if speed > 0 else amplitude * omega * chord
     c = chord
@@ -873,7 +917,7 @@ def pitching_plate(
     motion = PrescribedMotion(theta=lambda t: amplitude * math.sin(omega * t), rates=rates)
     start = 0.5 * thickness  # leading-edge semicircle centred at the pivot
     plate = Body(Plate(c - thickness, thickness, start=0.0), motion, name="plate")
-    flow = ImmersedFlow(solver, [plate])
+    flow = ImmersedFlow(solver, [plate], forcing=forcing)
     s = solver.state_from_functions(lambda x, y: speed + 0 * x, lambda x, y: 0 * x)
     xc, yc = np.meshgrid(grid.x.centres, grid.y.centres, indexing="ij")
     band = 2.0 * h
