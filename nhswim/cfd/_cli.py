@@ -240,6 +240,7 @@ _RUN_OPTIONS = (
     "max_periods",
     "initial_speed",
     "forcing",
+    "domain_scale",
     "first_checkpoint_s",
 )
 
@@ -498,6 +499,12 @@ def register(subparsers) -> None:
         help="body cases: coarse, default, fine, finer or cells per "
         "diameter in [8, 200]; slot-car cases and channel: a slot-car resolution "
         "(C0, coarse, medium, fine, reference, R1, R2, R3; default coarse)",
+    )
+    p.add_argument(
+        "--domain-scale",
+        type=Number(float, 1.0, 8.0),
+        help="slot-car cases: the far field's size over the resolution's, in [1, 8], "
+        "with the same fine box and no larger growth ratio (default 1)",
     )
     p.add_argument(
         "--max-periods",

@@ -67,6 +67,30 @@ def test_reference_resolves_the_fin_of_every_table2_row():
         assert 0.333 + s1 + 0.1 < x1 and reach + 0.015 < y1 and y0 < -reach - 0.015
 
 
+@pytest.mark.parametrize("name", ["medium", "reference"])
+@pytest.mark.parametrize("scale", [1.5, 2.0])
+def test_a_widened_resolution_changes_only_the_far_field(name, scale):
+    # a domain study's grids: the fine box's faces are the same to round-off,
+    # the far field is scale times as far and grows no faster
+    base = RESOLUTIONS[name]
+    wide = base.widened(scale)
+    g0, g = base.build(), wide.build()
+    assert wide.domain == tuple(scale * v for v in base.domain)
+    for a0, a, (lo, hi) in ((g0.x, g.x, base.fine[:2]), (g0.y, g.y, base.fine[2:])):
+        f0 = a0.faces[(a0.faces >= lo - 1e-12) & (a0.faces <= hi + 1e-12)]
+        f = a.faces[(a.faces >= lo - 1e-12) & (a.faces <= hi + 1e-12)]
+        assert f.shape == f0.shape and np.allclose(f, f0, rtol=0, atol=1e-12)
+        assert a.max_ratio <= a0.max_ratio + 1e-12
+        # the fewest cells that keep it: one cell fewer grows faster
+        assert a.n > a0.n
+        fewer = stretched_axis(a.n - 1, a.lo, a.hi, lo, hi, base.d_min)
+        assert fewer.max_ratio > a0.max_ratio
+        assert a.lo == pytest.approx(scale * a0.lo) and a.hi == pytest.approx(scale * a0.hi)
+    assert base.widened(1.0) is base
+    with pytest.raises(ValueError, match="scale"):
+        base.widened(0.9)
+
+
 def test_fine_halves_medium_in_the_same_box():
     med, fine = RESOLUTIONS["medium"].build(), RESOLUTIONS["fine"].build()
     assert fine.min_spacing == pytest.approx(0.5 * med.min_spacing, rel=1e-9)

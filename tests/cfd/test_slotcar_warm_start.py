@@ -105,6 +105,12 @@ def test_cli_refuses_other_resolutions_other_folders_and_other_phases(source, tm
     code, err = _cli([*run, "--resolution", "coarse", "--from", str(source), new], capsys)
     assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert "'C0'" in err and "'coarse'" in err and "interpolation" in err
+    # the same resolution in a wider far field is another grid too
+    code, err = _cli(
+        [*run, "--resolution", "C0", "--domain-scale", "1.5", "--from", str(source), new], capsys
+    )
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "domain_scale" in err
+    assert "interpolation" in err
     # not a slot-car run folder
     run_case("taylor-green", tmp_path / "tg", n=16, nu=0.1, t_end=0.1, progress=False)
     code, err = _cli([*run, "--resolution", "C0", "--from", str(tmp_path / "tg"), new], capsys)

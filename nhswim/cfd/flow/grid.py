@@ -578,6 +578,69 @@ class Resolution:
             stretched_axis(self.ny, y0, y1, fy0, fy1, self.d_min),
         )
 
+    def widened(self, scale: float) -> Resolution:
+        """The same fine box and spacing in a far field ``scale`` times as large.
+
+        The domain is scaled about the origin (the anchor); each axis gets the
+        fewest cells whose growth ratio outside the fine box is no larger than
+        this resolution's, so only the far field changes.  For domain studies.
+
+        Parameters
+        ----------
+        scale : float
+            Factor on the domain's extent, in ``[1, 8]``.
+
+        Returns
+        -------
+        Resolution
+            Named ``"<name>@<scale>"``; ``scale = 1`` returns ``self``.
+
+        Raises
+        ------
+        ValueError
+            If ``scale`` is outside ``[1, 8]``.
+
+        Examples
+        --------
+        Medium's far field doubled: the cells in the fine box are the same,
+        the growth ratio no larger, the domain ``[-8, 24] x [-16, 16] L``:
+
+        >>> from nhswim.cfd.flow.grid import RESOLUTIONS
+        >>> med = RESOLUTIONS["medium"]
+        >>> wide = med.widened(2.0)
+        >>> wide.name, wide.domain, wide.fine == med.fine, wide.d_min == med.d_min
+        ('medium@2', (-8.0, 24.0, -16.0, 16.0), True, True)
+        >>> g, g0 = wide.build(), med.build()
+        >>> g.x.max_ratio <= g0.x.max_ratio and g.y.max_ratio <= g0.y.max_ratio
+        True
+        >>> (wide.nx - med.nx, wide.ny - med.ny)
+        (47, 32)
+        """
+        _check("scale", scale, 1.0, 8.0)
+        scale = float(scale)
+        if scale == 1.0:
+            return self
+        x0, x1, y0, y1 = self.domain
+        fx0, fx1, fy0, fy1 = self.fine
+        domain = (x0 * scale, x1 * scale, y0 * scale, y1 * scale)
+
+        def cells(
+            n0: int, lo: float, hi: float, flo: float, fhi: float, olo: float, ohi: float
+        ) -> int:
+            ratio = stretched_axis(n0, olo, ohi, flo, fhi, self.d_min).max_ratio
+            n = n0
+            while True:
+                try:
+                    if stretched_axis(n, lo, hi, flo, fhi, self.d_min).max_ratio <= ratio:
+                        return n
+                except ValueError:  # too few cells for this far field
+                    pass
+                n += 1
+
+        nx = cells(self.nx, domain[0], domain[1], fx0, fx1, x0, x1)
+        ny = cells(self.ny, domain[2], domain[3], fy0, fy1, y0, y1)
+        return Resolution(f"{self.name}@{scale:g}", nx, ny, self.d_min, domain, self.fine)
+
 
 # The paper does not state its domain; we choose 4 L upstream of the anchor,
 # 12 L downstream and 8 L to each side, and a fine box that holds body 2 and

@@ -380,6 +380,12 @@ def _warm_start(source: Path, folder: Path, cfg: dict) -> tuple[FlowState, dict,
             f"{cfg['resolution']!r}; a warm start needs the same grid (no interpolation "
             "between grids)"
         )
+    if float(src.get("domain_scale", 1.0)) != float(cfg.get("domain_scale", 1.0)):
+        raise ValueError(
+            f"{name} has domain_scale {src.get('domain_scale', 1.0)!r}, the new run "
+            f"{cfg.get('domain_scale', 1.0)!r}; a warm start needs the same grid (no "
+            "interpolation between grids)"
+        )
     period = float(slotcar_case(src["case"])["period"])
     periods = s.t / period
     if round(periods) < 1 or abs(periods - round(periods)) > 1e-6:

@@ -71,6 +71,7 @@ __all__ = [
 #: Options of a slot-car case and their defaults.
 SLOTCAR_DEFAULTS: dict = {
     "resolution": "coarse",
+    "domain_scale": 1.0,  # the far field scaled about the anchor (Resolution.widened)
     "coupling": "explicit",
     "initial_speed": 1.0,
     "force_tol": 0.05,
@@ -152,7 +153,8 @@ def slotcar_config(
         The same limit as a time (``max_periods`` wins when both are given).
     **overrides
         Any key of ``nhswim.cfd.slotcar.case.SLOTCAR_DEFAULTS`` (``resolution``,
-        ``coupling``, ``initial_speed``, ``force_tol``, ``speed_tol``,
+        ``domain_scale`` (the far field's size over the resolution's, in
+        ``[1, 8]``), ``coupling``, ``initial_speed``, ``force_tol``, ``speed_tol``,
         ``limit_tol``, ``fit_periods``, ``steady_periods``, ``min_periods``,
         ``ib_width``, ``forcing``
         (``"diffuse"`` or ``"sharp"``), ``cfl``, ``fin_thickness``, ``nu``),
@@ -232,6 +234,14 @@ def slotcar_config(
         cfg[k] = v
     if cfg["resolution"] not in RESOLUTIONS:
         raise ValueError(f"resolution = {cfg['resolution']!r} is not one of {sorted(RESOLUTIONS)}")
+    scale = cfg["domain_scale"]
+    if (
+        isinstance(scale, bool)
+        or not isinstance(scale, int | float)
+        or not (1.0 <= float(scale) <= 8.0)
+    ):
+        raise ValueError(f"domain_scale = {scale!r} is not in the allowed range [1, 8]")
+    cfg["domain_scale"] = float(scale)
     if cfg["coupling"] not in ("explicit", "subiterations") and not isinstance(
         cfg["coupling"], dict
     ):
@@ -326,7 +336,11 @@ class SlotCarCase(Stepper):
             fin_leading_edge=r["fin_leading_edge"],
             fin_thickness=float(cfg["fin_thickness"]),
         )
-        grid = slot_car_grid(cfg["resolution"])
+        scale = float(cfg.get("domain_scale", 1.0))
+        if scale == 1.0:
+            grid = slot_car_grid(cfg["resolution"])
+        else:
+            grid = RESOLUTIONS[cfg["resolution"]].widened(scale).build()
         opts = {k: cfg[k] for k in ("cfl", "dt", "fourier", "cfl_max", "pressure_solver")}
         self._solver = Solver(
             grid, BoundaryConditions(), float(cfg["nu"]), inflow=float(cfg["initial_speed"]), **opts
