@@ -10,8 +10,9 @@ given a :class:`~nhswim.model.ChainModel` it hands over to
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from nhswim._lazy import lazy_exports
 
 #: Where each name lives (imported on first access, PEP 562, so that the
 #: solvers that need only the stroke's record do not import pandas).
@@ -34,17 +35,8 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    """Import a re-exported name on first access."""
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_EXPORTS[name]), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(__all__)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())
+del lazy_exports
 
 
 if TYPE_CHECKING:

@@ -25,8 +25,9 @@ part (the parameter table, the protocol) loads no CasADi.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from nhswim._lazy import lazy_exports
 
 #: Where each name lives: ``name -> module``.
 _EXPORTS: dict[str, str] = {
@@ -98,17 +99,8 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    """Import a name on first access."""
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_EXPORTS[name]), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(__all__) | set(globals()))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals(), dir_globals=True)
+del lazy_exports
 
 
 if TYPE_CHECKING:  # what type checkers and IDEs see: the same names, eagerly
