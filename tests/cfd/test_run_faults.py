@@ -19,7 +19,6 @@ import subprocess
 import sys
 import time
 
-import numpy as np
 import pytest
 
 from nhswim.cfd import CheckpointError
@@ -48,21 +47,6 @@ def _refused(argv, capsys, *words):
     for w in words:
         assert w in out.err, (w, out.err)
     return out.err
-
-
-def _fields(folder):
-    meta = json.loads((folder / "checkpoints" / "latest.json").read_text())
-    with np.load(folder / "checkpoints" / meta["file"], allow_pickle=False) as z:
-        return {k: np.array(z[k]) for k in ("u", "v", "p", "hu_prev", "hv_prev")}, meta
-
-
-def _assert_identical(a, b):
-    fa, ma = _fields(a)
-    fb, mb = _fields(b)
-    assert ma["step"] == mb["step"] and ma["t"] == mb["t"]
-    for k in fa:
-        assert np.array_equal(fa[k], fb[k]), k  # bitwise
-    assert (a / "series.csv").read_bytes() == (b / "series.csv").read_bytes()
 
 
 @pytest.fixture
@@ -204,7 +188,9 @@ def test_killed_after_a_checkpoint_before_its_status(runs):
 
 # ---- 2. a corrupt or missing latest checkpoint: fall back to the newest that verifies --
 @pytest.mark.parametrize("fault", ["corrupt", "missing"])
-def test_resume_falls_back_to_the_newest_verified_checkpoint(runs, fault, capsys):
+def test_resume_falls_back_to_the_newest_verified_checkpoint(
+    runs, fault, capsys, assert_identical_runs
+):
     a, b = runs
     latest = b / "checkpoints" / "chk_00000010.npz"
     if fault == "corrupt":
@@ -227,7 +213,7 @@ def test_resume_falls_back_to_the_newest_verified_checkpoint(runs, fault, capsys
     assert json.loads((b / "status.json").read_text())["fallback"] == r["fallback"]
     if fault == "corrupt":  # kept as evidence, out of the way
         assert (b / "checkpoints" / "chk_00000010.npz.rejected").exists()
-    _assert_identical(a, b)
+    assert_identical_runs(a, b)
 
 
 def test_nothing_verifies_is_refused_with_exit_2(runs, capsys):
@@ -245,7 +231,7 @@ def test_nothing_verifies_is_refused_with_exit_2(runs, capsys):
     )
 
 
-def test_a_checkpoint_without_recorded_checksum_is_not_used(runs, capsys):
+def test_a_checkpoint_without_recorded_checksum_is_not_used(runs, capsys, assert_identical_runs):
     # killed between a checkpoint and its checksum: the previous one is used
     a, b = runs
     (b / "checkpoints" / "chk_00000010.npz.sha256").unlink()
@@ -255,11 +241,13 @@ def test_a_checkpoint_without_recorded_checksum_is_not_used(runs, capsys):
     (b / "checkpoints" / "latest.json").write_text(json.dumps(meta))
     r = resume(b, progress=False)
     assert r["fallback"]["step"] == 7 and "no recorded SHA-256" in r["fallback"]["rejected"][0]
-    _assert_identical(a, b)
+    assert_identical_runs(a, b)
 
 
 # ---- 3. a garbage latest.json -------------------------------------------------------------
-def test_garbage_pointer_is_named_and_the_checkpoints_are_scanned(runs, capsys):
+def test_garbage_pointer_is_named_and_the_checkpoints_are_scanned(
+    runs, capsys, assert_identical_runs
+):
     a, b = runs
     ptr = b / "checkpoints" / "latest.json"
     ptr.write_bytes(b"\x00{not json")
@@ -270,7 +258,7 @@ def test_garbage_pointer_is_named_and_the_checkpoints_are_scanned(runs, capsys):
     r = resume(b, progress=False)
     assert "latest.json is not valid JSON" in capsys.readouterr().err
     assert r["fallback"]["step"] == 10 and r["fallback"]["steps_lost"] == 0
-    _assert_identical(a, b)
+    assert_identical_runs(a, b)
 
 
 @pytest.mark.parametrize("text", ["\x00{not json", "[1, 2]", '{"file": "chk_00000010.npz"}'])

@@ -62,21 +62,6 @@ def _one_line(err: str, *words: str) -> None:
         assert w in err, (w, err)
 
 
-def _fields(folder):
-    meta = json.loads((folder / "checkpoints" / "latest.json").read_text())
-    with np.load(folder / "checkpoints" / meta["file"], allow_pickle=False) as z:
-        return {k: np.array(z[k]) for k in ("u", "v", "p", "hu_prev", "hv_prev")}, meta
-
-
-def _assert_identical(a, b):
-    fa, ma = _fields(a)
-    fb, mb = _fields(b)
-    assert ma["step"] == mb["step"] and ma["t"] == mb["t"]
-    for k in fa:
-        assert np.array_equal(fa[k], fb[k]), k  # bitwise
-    assert (a / "series.csv").read_bytes() == (b / "series.csv").read_bytes()
-
-
 def _wait_for(cond, timeout=120.0, proc=None):
     deadline = time.time() + timeout
     while time.time() < deadline:
@@ -102,7 +87,9 @@ def _dead_pid() -> int:
 
 
 # ---- 1. one process per folder -----------------------------------------------------------
-def test_two_resumes_at_once_one_is_refused_and_the_series_is_whole(tmp_path):
+def test_two_resumes_at_once_one_is_refused_and_the_series_is_whole(
+    tmp_path, assert_identical_runs
+):
     ref, f = tmp_path / "ref", tmp_path / "F"
     for folder in (ref, f):
         _cli("cfd", "run", *CAVITY, str(folder), "--t-end", "6", "--max-steps", "30", check=True)
@@ -114,11 +101,11 @@ def test_two_resumes_at_once_one_is_refused_and_the_series_is_whole(tmp_path):
     err = next(e for (_, e), p in zip(outs, procs, strict=True) if p.returncode == 2)
     winner = next(p for p in procs if p.returncode == 0)
     _one_line(err, "is being run by", f"pid {winner.pid}", socket.gethostname(), "run.lock")
-    _assert_identical(ref, f)
+    assert_identical_runs(ref, f)
     assert not (f / "run.lock").exists()  # released
 
 
-def test_two_runs_at_once_on_a_new_folder(tmp_path):
+def test_two_runs_at_once_on_a_new_folder(tmp_path, assert_identical_runs):
     ref, f = tmp_path / "ref", tmp_path / "F"
     _cli("cfd", "run", *CAVITY, str(ref), "--t-end", "5", check=True)
     procs = [_popen("cfd", "run", *CAVITY, str(f), "--t-end", "5") for _ in range(2)]
@@ -127,7 +114,7 @@ def test_two_runs_at_once_on_a_new_folder(tmp_path):
     err = next(e for (_, e), p in zip(outs, procs, strict=True) if p.returncode == 2)
     assert "is being run by" in err or "already holds a run" in err, err
     _one_line(err)
-    _assert_identical(ref, f)
+    assert_identical_runs(ref, f)
 
 
 def test_a_held_lock_refuses_run_resume_and_overwrite_naming_the_holder(tmp_path):
@@ -213,7 +200,9 @@ def test_a_copy_of_a_live_runs_folder_is_its_own_run(tmp_path):
 @pytest.mark.parametrize(
     ("sig", "code"), [(signal.SIGTERM, 143), (signal.SIGINT, 130)], ids=["SIGTERM", "SIGINT"]
 )
-def test_a_signal_finishes_the_step_and_leaves_a_resumable_run(tmp_path, sig, code):
+def test_a_signal_finishes_the_step_and_leaves_a_resumable_run(
+    tmp_path, sig, code, assert_identical_runs
+):
     f, ref = tmp_path / "F", tmp_path / "ref"
     # no checkpoint before the signal: every 10^6 steps, the first after 10^5 s
     argv = [*CAVITY, str(f), "--t-end", "1000", "--checkpoint-every", "1000000"]
@@ -240,7 +229,7 @@ def test_a_signal_finishes_the_step_and_leaves_a_resumable_run(tmp_path, sig, co
     _cli(
         "cfd", "run", *CAVITY, str(ref), "--t-end", "1000", "--max-steps", str(step + 7), check=True
     )
-    _assert_identical(ref, f)
+    assert_identical_runs(ref, f)
 
 
 def test_a_first_checkpoint_by_wall_time_makes_a_killed_run_resumable(tmp_path):
@@ -286,7 +275,7 @@ def stopped(tmp_path):
 
 
 @pytest.mark.parametrize("cut", ["to 5 characters", "mid-row"])
-def test_a_partial_last_row_is_dropped_with_a_warning(stopped, cut):
+def test_a_partial_last_row_is_dropped_with_a_warning(stopped, cut, checkpoint_fields):
     a, b = stopped
     path = b / "series.csv"
     lines = path.read_text().splitlines(keepends=True)
@@ -308,8 +297,8 @@ def test_a_partial_last_row_is_dropped_with_a_warning(stopped, cut):
     # the row of step 10 is lost (the checkpoint's); nothing is glued
     steps = read_series(b)["step"].tolist()
     assert steps == [*range(1, 10), *range(11, steps[-1] + 1)]
-    fa, _ = _fields(a)
-    fb, _ = _fields(b)
+    fa, _ = checkpoint_fields(a)
+    fb, _ = checkpoint_fields(b)
     assert all(np.array_equal(fa[k], fb[k]) for k in fa)
 
 
@@ -329,7 +318,7 @@ def test_a_bad_row_before_the_checkpoint_is_refused_naming_file_and_line(stopped
         read_series(b)
 
 
-def test_bad_rows_after_the_checkpoint_are_cut_away(stopped):
+def test_bad_rows_after_the_checkpoint_are_cut_away(stopped, assert_identical_runs):
     a, b = stopped
     # the run went on past its checkpoint (step 10) and its last rows are garbled
     path = b / "series.csv"
@@ -337,11 +326,11 @@ def test_bad_rows_after_the_checkpoint_are_cut_away(stopped):
     extra = [lines[-1].replace(",10,", ",11,", 1), "garbage\n", lines[-1][:7]]
     path.write_text("".join(lines + extra))
     assert resume(b, progress=False)["state"] == "finished"
-    _assert_identical(a, b)
+    assert_identical_runs(a, b)
 
 
 # ---- 4. leftovers, full disks ----------------------------------------------------------------
-def test_leftover_temporaries_are_removed_on_the_next_start(stopped):
+def test_leftover_temporaries_are_removed_on_the_next_start(stopped, assert_identical_runs):
     a, b = stopped
     junk = [
         b / "checkpoints" / ".chk_00000014.npz.k3j4x_8a.tmp",
@@ -354,7 +343,7 @@ def test_leftover_temporaries_are_removed_on_the_next_start(stopped):
     resume(b, progress=False)
     assert not any(p.exists() for p in junk)
     assert (b / "checkpoints" / "notes.txt").exists()
-    _assert_identical(a, b)
+    assert_identical_runs(a, b)
 
 
 def _limited(nbytes):
@@ -513,7 +502,9 @@ def test_a_signal_before_the_first_step_leaves_a_checkpoint_of_step_0(tmp_path, 
     assert resume(f, progress=False, max_steps=2)["step"] == 2
 
 
-def test_a_full_disk_at_the_start_of_a_resume_keeps_the_folder_resumable(stopped, monkeypatch):
+def test_a_full_disk_at_the_start_of_a_resume_keeps_the_folder_resumable(
+    stopped, monkeypatch, assert_identical_runs
+):
     import errno
 
     from nhswim.cfd.runs import run as run_module
@@ -534,4 +525,4 @@ def test_a_full_disk_at_the_start_of_a_resume_keeps_the_folder_resumable(stopped
     assert "config_edited" not in st  # the record still matches the file
     monkeypatch.setattr(run_module, "_write_json", real)
     resume(b, progress=False)
-    _assert_identical(a, b)
+    assert_identical_runs(a, b)
