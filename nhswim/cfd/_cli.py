@@ -276,6 +276,7 @@ def _run(args) -> int:
         force_unlock=args.force_unlock,
         progress=_progress(args),
         warm_start=args.warm_start,
+        warm_speed=args.warm_speed,
         **opts,
     )
     _print(res, args.json, args)
@@ -596,6 +597,13 @@ def register(subparsers) -> None:
         "of the slot-car run folder RUNDIR (same resolution, checkpoint at the end of a "
         "stroke period) instead of from rest, with this run's own clock from t = 0 and "
         "configuration",
+    )
+    p.add_argument(
+        "--warm-speed",
+        type=Number(float, 0.0, 10.0, lo_open=True),
+        metavar="U",
+        help="with --from: start at swimming speed U (L/T, in (0, 10]) instead of the "
+        "source's, its flow shifted by the difference",
     )
     _force_unlock(p)
     _no_progress(p)

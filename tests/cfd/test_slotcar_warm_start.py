@@ -120,3 +120,38 @@ def test_cli_refuses_other_resolutions_other_folders_and_other_phases(source, tm
     code, err = _cli([*run, "--resolution", "C0", "--from", str(tmp_path / "mid"), new], capsys)
     assert code == 2 and len(err.strip().splitlines()) == 1 and "end of a period" in err
     assert not (tmp_path / "new" / "config.json").exists()
+
+
+def test_a_warm_speed_shifts_the_source_flow_to_the_new_speed(source, tmp_path):
+    ck, _, body = _load_checkpoint(source)
+    u_src = body["flow"]["rotation"]["speed"]
+    opts = {**OPTS, "max_periods": 1}
+    run_case("case4", tmp_path / "w", warm_start=source, warm_speed=0.5, max_steps=1, **opts)
+    cfg = json.loads((tmp_path / "w" / "config.json").read_text())
+    assert cfg["warm_start"]["U"] == u_src and cfg["warm_start"]["U_start"] == 0.5
+    s, b, _ = _warm_start(source, tmp_path / "w", cfg, speed=0.5)
+    # a uniform change of the oncoming flow: every u face by the same amount
+    assert np.array_equal(s.u, ck.u + (0.5 - u_src))
+    assert np.array_equal(s.v, ck.v) and np.array_equal(s.p, ck.p)
+    assert s.inflow == 0.5 and b["flow"]["rotation"]["speed"] == 0.5
+    assert s.hu_prev is None and s.hv_prev is None and s.dt_prev == 0.0
+    # the first step starts from it: the speed moves by one step's acceleration only
+    row = read_series(tmp_path / "w").iloc[0]
+    assert abs(row["U"] - 0.5) < 0.01 * abs(0.5 - u_src)
+    # the source's own speed is the plain warm start, histories kept
+    s0, _, _ = _warm_start(source, tmp_path / "w", cfg)
+    s1, _, _ = _warm_start(source, tmp_path / "w", cfg, speed=u_src)
+    assert np.array_equal(s1.u, s0.u) and np.array_equal(s1.hu_prev, s0.hu_prev)
+
+
+def test_a_warm_speed_without_a_warm_start_or_out_of_range_is_refused(source, tmp_path, capsys):
+    with pytest.raises(ValueError, match="warm_speed applies to a warm start only"):
+        run_case("case4", tmp_path / "a", warm_speed=0.5, **OPTS)
+    with pytest.raises(ValueError, match=r"warm_speed = 0 is not in the allowed range \(0, 10\]"):
+        run_case("case4", tmp_path / "a", warm_start=source, warm_speed=0, **OPTS)
+    run = ["cfd", "run", "case4", "--resolution", "C0", "--no-progress", str(tmp_path / "b")]
+    code, err = _cli([*run, "--warm-speed", "0.5"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "warm start" in err
+    code, err = _cli([*run, "--warm-speed", "11", "--from", str(source)], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "--warm-speed" in err
+    assert not (tmp_path / "a").exists() and not (tmp_path / "b" / "config.json").exists()

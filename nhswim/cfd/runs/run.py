@@ -215,6 +215,7 @@ def run_case(
     overwrite: bool = False,
     force_unlock: bool = False,
     warm_start: str | os.PathLike | None = None,
+    warm_speed: float | None = None,
     **options,
 ) -> dict:
     """Run a named case from its initial condition, writing a run folder.
@@ -244,7 +245,14 @@ def run_case(
         its own configuration and no completed periods (``initial_speed``
         is not used).  ``config.json`` records it under ``warm_start``
         (``folder``, ``case``, ``file``, ``step``, ``t``, ``periods``,
-        ``U``, ``sha256``).
+        ``U``, ``U_start``, ``sha256``).
+    warm_speed : float, optional
+        With ``warm_start``: the swimming speed to start at, in ``(0, 10]``
+        ``L/T``, instead of the source's.  The source's flow is shifted by
+        the difference, a uniform change of the velocity seen from the body
+        (the Adams-Bashforth histories are dropped, so the first step is a
+        first-order one, as from rest).  For starting a row near its limit
+        speed when that is known, e.g. from a fitted relaxation.
     **options
         Case options (see :func:`~nhswim.cfd.case_config`) and run
         options from ``nhswim.cfd.runs.run.RUN_DEFAULTS`` (``series_every``,
@@ -309,7 +317,20 @@ def run_case(
     """
     folder = Path(folder)
     cfg = _full_config(case, dict(options))
-    warm = None if warm_start is None else _warm_start(Path(warm_start), folder, cfg)
+    if warm_speed is not None:
+        if warm_start is None:
+            raise ValueError("warm_speed applies to a warm start only; give warm_start too")
+        if (
+            isinstance(warm_speed, bool)
+            or not isinstance(warm_speed, int | float)
+            or not (0.0 < float(warm_speed) <= 10.0)
+        ):
+            raise ValueError(f"warm_speed = {warm_speed!r} is not in the allowed range (0, 10]")
+    warm = (
+        None
+        if warm_start is None
+        else _warm_start(Path(warm_start), folder, cfg, speed=warm_speed)
+    )
     if warm is not None:
         cfg["warm_start"] = warm[2]
     if folder.exists() and not folder.is_dir():
@@ -357,12 +378,16 @@ def run_case(
             return loop(folder, cfg, solver, s, progress, status, stop, None)
 
 
-def _warm_start(source: Path, folder: Path, cfg: dict) -> tuple[FlowState, dict, dict]:
+def _warm_start(
+    source: Path, folder: Path, cfg: dict, speed: float | None = None
+) -> tuple[FlowState, dict, dict]:
     """Flow state, body state and record of a warm start from the run folder ``source``.
 
     The state is that of ``source``'s newest verified checkpoint, which must
     lie at the end of one of its stroke periods, with the clock set to
     ``t = 0`` and no completed periods; refusals are :class:`ValueError`.
+    With ``speed`` the body starts at that speed and the flow is shifted by
+    the difference (histories dropped).
     """
     name = f"warm_start = {str(source)!r}"
     if cfg["case"] not in SLOTCAR_CASES:
@@ -401,6 +426,16 @@ def _warm_start(source: Path, folder: Path, cfg: dict) -> tuple[FlowState, dict,
         flow["load"][3] = 0.0
     body = {"flow": flow, "periods": [], "samples": []}
     state = dataclasses.replace(s, t=0.0, step=0)
+    u_source = float(flow["rotation"]["speed"])
+    if speed is not None and float(speed) != u_source:
+        # seen from the body, a change of swimming speed is a uniform change of
+        # the oncoming flow: u + dU everywhere (divergence-free, the new inflow);
+        # the convection histories belong to the old field
+        du = float(speed) - u_source
+        flow["rotation"]["speed"] = float(speed)
+        state = dataclasses.replace(
+            state, u=state.u + du, inflow=float(speed), hu_prev=None, hv_prev=None, dt_prev=0.0
+        )
     record = {
         "folder": str(source.resolve()),
         "case": src["case"],
@@ -408,7 +443,8 @@ def _warm_start(source: Path, folder: Path, cfg: dict) -> tuple[FlowState, dict,
         "step": s.step,
         "t": s.t,
         "periods": int(round(periods)),
-        "U": float(flow["rotation"]["speed"]),
+        "U": u_source,
+        "U_start": float(flow["rotation"]["speed"]),
         "sha256": hashlib.sha256(found["data"]).hexdigest(),
     }
     return state, body, record
