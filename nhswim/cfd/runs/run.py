@@ -327,9 +327,7 @@ def run_case(
         ):
             raise ValueError(f"warm_speed = {warm_speed!r} is not in the allowed range (0, 10]")
     warm = (
-        None
-        if warm_start is None
-        else _warm_start(Path(warm_start), folder, cfg, speed=warm_speed)
+        None if warm_start is None else _warm_start(Path(warm_start), folder, cfg, speed=warm_speed)
     )
     if warm is not None:
         cfg["warm_start"] = warm[2]
