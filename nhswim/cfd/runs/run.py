@@ -320,10 +320,11 @@ def run_case(
     if warm_speed is not None:
         if warm_start is None:
             raise ValueError("warm_speed applies to a warm start only; give warm_start too")
+        given: object = warm_speed  # as given
         if (
-            isinstance(warm_speed, bool)
-            or not isinstance(warm_speed, int | float)
-            or not (0.0 < float(warm_speed) <= 10.0)
+            isinstance(given, bool)
+            or not isinstance(given, int | float)
+            or not (0.0 < float(given) <= 10.0)
         ):
             raise ValueError(f"warm_speed = {warm_speed!r} is not in the allowed range (0, 10]")
     warm = (
