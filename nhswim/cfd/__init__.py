@@ -169,6 +169,8 @@ _EXPORTS: dict[str, str] = {
     "write_snapshot": "nhswim.cfd.runs._snapshots",
     # runs.table
     "run_table": "nhswim.cfd.runs.table",
+    "scaled_speeds": "nhswim.cfd.runs.table",
+    "TABLE2_WARM_FROM": "nhswim.cfd.runs.table",
     # verification.convergence
     "grid_convergence_index": "nhswim.cfd.verification.convergence",
     # verification.flows
