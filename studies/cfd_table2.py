@@ -14,7 +14,10 @@ By default the table is read from the copy committed at
 collects it anew from run folders (and ``--run`` runs the missing cases
 first, which takes hours at ``coarse``).
 
-Run: ``python studies/cfd_table2.py --resolution coarse [--root RUNS [--run]]``
+Run: ``python studies/cfd_table2.py --resolution coarse [--root RUNS [--run]]``;
+the reference table with the wall on the fin, rows side by side on two
+processes, each started from its neighbour: ``python studies/cfd_table2.py
+--resolution reference --root RUNS --run --forcing sharp --jobs 2 --warm``
 """
 
 from __future__ import annotations
@@ -48,6 +51,7 @@ def collect(root: Path | str, resolution: str) -> pd.DataFrame:
             {
                 "case": case,
                 "resolution": st["config"].get("resolution", resolution),
+                "forcing": st["config"].get("forcing", "diffuse"),
                 "state": st.get("state"),
                 "steady": bool(swim.get("steady", False)),
                 "periods_run": swim.get("periods_run"),
@@ -55,6 +59,8 @@ def collect(root: Path | str, resolution: str) -> pd.DataFrame:
                     k: nums.get(k, np.nan)
                     for k in (
                         "U_s",
+                        "U_s_limit",
+                        "U_s_bound",
                         "U_s_extrapolated",
                         "Re_L",
                         "Re_L_extrapolated",
@@ -106,16 +112,41 @@ def main(argv=None) -> int:
     ap.add_argument("--root", help="folder holding one run folder per case")
     ap.add_argument("--run", action="store_true", help="run the missing cases first")
     ap.add_argument("--max-periods", type=int, default=150, help="period limit of --run")
+    ap.add_argument(
+        "--forcing", choices=("diffuse", "sharp"), default="diffuse", help="forcing of --run"
+    )
+    ap.add_argument("--jobs", type=int, default=1, help="processes of --run (rows side by side)")
+    ap.add_argument(
+        "--warm",
+        action="store_true",
+        help="--run starts each row from its neighbour (TABLE2_WARM_FROM) at the neighbour's "
+        "limit speed scaled by the fine grid's ratio of the two rows",
+    )
     ap.add_argument("--out-dir", default="nhswim-output/studies", help="where the figure goes")
     args = ap.parse_args(argv)
     csv = DATA / f"table2_{args.resolution}.csv"
     if args.root:
         if args.run:
-            from nhswim.cfd.runs.table import run_table
+            from concurrent.futures import ProcessPoolExecutor
 
-            run_table(
-                SLOTCAR_CASES, args.root, resolution=args.resolution, max_periods=args.max_periods
-            )
+            from nhswim.cfd.runs.table import TABLE2_WARM_FROM, run_table, scaled_speeds
+
+            opts: dict = {
+                "resolution": args.resolution,
+                "max_periods": args.max_periods,
+                "forcing": args.forcing,
+            }
+            if args.warm:
+                fine = pd.read_csv(DATA / "table2_fine.csv")
+                opts["warm_from"] = TABLE2_WARM_FROM
+                opts["warm_speed"] = scaled_speeds(
+                    dict(zip(fine["case"], fine["U_s"], strict=True))
+                )
+            if args.jobs > 1:
+                with ProcessPoolExecutor(args.jobs) as pool:
+                    run_table(SLOTCAR_CASES, args.root, executor=pool, **opts)
+            else:
+                run_table(SLOTCAR_CASES, args.root, **opts)
         table = collect(args.root, args.resolution)
         csv.parent.mkdir(parents=True, exist_ok=True)
         table.to_csv(csv, index=False, float_format="%.6g")
