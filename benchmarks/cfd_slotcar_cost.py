@@ -4,13 +4,15 @@ For each resolution a fresh process builds ``case4_t10_a02_re3``, takes
 ``warm`` steps (start-up, factorisations) and then times ``steps`` steps;
 the cost per period is the time per step times the steps a period takes at
 that resolution's time step (measured over the timed steps), the memory
-the process's peak resident set.  The projected wall time of a full case
+the process's peak resident set.  ``--threads 1 2`` measures each
+resolution on one and on two threads (compiled backend), ``--forcing
+sharp`` with the wall on the fin.  The projected wall time of a full case
 multiplies the cost per period by the periods a run needs to reach steady
 swimming (``--periods``, from the coarse runs).
 
 Writes ``docs/cfd/_static/slotcar_cost.json`` (or ``--out``).  The backend is
-the environment's (``NHSWIM_CFD_BACKEND``), one thread (``NHSWIM_CFD_THREADS``
-unset: 1); it is recorded in the output.
+the environment's (``NHSWIM_CFD_BACKEND``), the threads ``--threads`` (one
+by default); both are recorded in the output.
 
 Run: ``python benchmarks/cfd_slotcar_cost.py [--resolutions coarse medium R1 R2] [--steps 40]
 [--out FILE]``
@@ -30,11 +32,14 @@ from pathlib import Path
 OUT = Path(__file__).resolve().parent.parent / "docs" / "cfd" / "_static" / "slotcar_cost.json"
 
 
-def measure(resolution: str, steps: int, warm: int) -> dict:
+def measure(resolution: str, steps: int, warm: int, forcing: str = "diffuse") -> dict:
     """Time ``steps`` coupled steps of Case 4 at ``resolution`` (in this process)."""
+    from nhswim.cfd.backend import get_threads
     from nhswim.cfd.slotcar.case import build_slotcar, slotcar_config
 
-    cfg = slotcar_config("case4_t10_a02_re3", resolution=resolution, initial_speed=0.3)
+    cfg = slotcar_config(
+        "case4_t10_a02_re3", resolution=resolution, initial_speed=0.3, forcing=forcing
+    )
     t0 = time.perf_counter()
     case, s = build_slotcar(cfg)
     setup = time.perf_counter() - t0
@@ -53,6 +58,8 @@ def measure(resolution: str, steps: int, warm: int) -> dict:
     ib_time = sum(v for k, v in ib.timers.items() if k != "calls")
     return {
         "resolution": resolution,
+        "forcing": forcing,
+        "threads": get_threads(),
         "cells": case.solver.grid.ncells,
         "d_min": case.solver.grid.min_spacing,
         "setup_s": setup,
@@ -80,11 +87,21 @@ def main(argv=None) -> int:
         help="periods to steady swimming for the projection (default: from the "
         "committed coarse Table 2 summary, else 100)",
     )
+    ap.add_argument(
+        "--forcing", choices=("diffuse", "sharp"), default="diffuse", help="the fin's forcing"
+    )
+    ap.add_argument(
+        "--threads",
+        type=int,
+        nargs="+",
+        default=[1],
+        help="thread counts, each resolution measured with each (a fresh process each)",
+    )
     ap.add_argument("--out", type=Path, default=OUT, help="JSON file to write")
     ap.add_argument("--one", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.one:
-        print(json.dumps(measure(args.one, args.steps, args.warm)))
+        print(json.dumps(measure(args.one, args.steps, args.warm, args.forcing)))
         return 0
     periods = args.periods
     summary = OUT.parent / "slotcar" / "table2_coarse.csv"
@@ -95,7 +112,7 @@ def main(argv=None) -> int:
         periods = float(tab.loc[tab["case"] == "case4_t10_a02_re3", "periods_run"].iloc[0])
     periods = periods or 100.0
     rows = []
-    for res in args.resolutions:
+    for res, threads in ((r, t) for r in args.resolutions for t in args.threads):
         out = subprocess.run(
             [
                 sys.executable,
@@ -106,17 +123,25 @@ def main(argv=None) -> int:
                 str(args.steps),
                 "--warm",
                 str(args.warm),
+                "--forcing",
+                args.forcing,
             ],
             capture_output=True,
             text=True,
             check=True,
-            env={**os.environ, "OMP_NUM_THREADS": "1"},
+            env={
+                **os.environ,
+                "OMP_NUM_THREADS": "1",
+                "NHSWIM_CFD_THREADS": str(threads),
+                "NUMBA_NUM_THREADS": str(threads),
+            },
         )
         row = json.loads(out.stdout.strip().splitlines()[-1])
         row["projected_case_h"] = row["s_per_period"] * periods / 3600
         rows.append(row)
         print(
-            f"{res:>7}: {row['cells']:>8} cells, {row['s_per_step'] * 1e3:8.1f} ms/step, "
+            f"{res:>9} x{threads}: {row['cells']:>8} cells, "
+            f"{row['s_per_step'] * 1e3:8.1f} ms/step, "
             f"{row['steps_per_period']:7.0f} steps/T, {row['s_per_period']:8.1f} s/T, "
             f"{row['peak_rss_MiB']:7.0f} MiB, IB {100 * row['ib_fraction']:4.1f} %, "
             f"full case {row['projected_case_h']:6.2f} h",
