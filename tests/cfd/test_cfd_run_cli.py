@@ -275,3 +275,18 @@ def test_cli_bench_bounds_are_the_grid_bounds(capsys):
     assert code == 2 and "[51, 2000]" in out.err and "Traceback" not in out.err
     code, out = _main(["cfd", "bench", "--nx", "64", "--ny", "20", "--stretched"], capsys)
     assert code == 2 and "ny = 20" in out.err and "[36, 2000]" in out.err
+
+
+def test_a_folder_written_before_an_option_existed_resumes(tmp_path, monkeypatch):
+    # an option added to the slot car after a folder was written compares as
+    # its default on resume (its checkpoint does not name it), while a real
+    # change is still refused
+    from nhswim.cfd.slotcar import case as slotcar
+
+    f = tmp_path / "old"
+    run_case("case4", f, resolution="C0", max_periods=1, max_steps=3, progress=False)
+    monkeypatch.setitem(slotcar.SLOTCAR_DEFAULTS, "future_option", 0.5)
+    res = resume(f, max_steps=2, progress=False)
+    assert res["step"] == 5
+    with pytest.raises(ValueError, match="initial_speed: checkpoint 1.0 vs requested 0.5"):
+        resume(f, initial_speed=0.5, progress=False)

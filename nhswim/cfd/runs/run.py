@@ -577,14 +577,19 @@ def resume(
         requested["max_steps"] = None  # a stop limit applies to one invocation only
         requested.update({k: v for k, v in changes.items() if v is not None})
         cfg = _full_config(requested.pop("case"), requested)
+        # the checkpoint's own configuration completed the same way, so that an
+        # option added since it was written compares as its default
+        stored = dict(ck_cfg)
+        stored["max_steps"] = None
+        ck_full = _full_config(stored.pop("case"), stored)
         diff = {
             k
-            for k in set(_physics(cfg)) | set(_physics(ck_cfg))
-            if _physics(cfg).get(k) != _physics(ck_cfg).get(k)
+            for k in set(_physics(cfg)) | set(_physics(ck_full))
+            if _physics(cfg).get(k) != _physics(ck_full).get(k)
         }
         if diff:
             detail = ", ".join(
-                f"{k}: checkpoint {ck_cfg.get(k)!r} vs requested {cfg.get(k)!r}"
+                f"{k}: checkpoint {ck_full.get(k)!r} vs requested {cfg.get(k)!r}"
                 for k in sorted(diff)
             )
             raise ValueError(
