@@ -235,6 +235,42 @@ def display_table(t: pd.DataFrame) -> pd.DataFrame:
     return d.rename(columns=DISPLAY)
 
 
+#: the quantities of the order table, as the documentation names them
+QUANTITY_NAMES = {
+    "U_s_limit": ":math:`U_s` (fitted limit) [L/T]",
+    "U_s": ":math:`U_s` (last period) [L/T]",
+    "theta_amplitude": ":math:`\\theta` amplitude [rad]",
+    "F_n_amplitude": ":math:`F_n` amplitude [:math:`\\rho L^3/T^2`]",
+    "L_NH_mean_over_L2": ":math:`L_{NH}/L_2`",
+}
+
+
+def display_orders(g: pd.DataFrame) -> pd.DataFrame:
+    """The order table as the documentation shows it: values, order, extrapolation, GCI."""
+    if g.empty:
+        return g
+
+    def num(x: float, fmt: str = "{:.4g}") -> str:
+        return "" if pd.isna(x) else fmt.format(x)
+
+    rows = []
+    for _, r in g.iterrows():
+        rows.append(
+            {
+                "case": r["case"].split("_")[0].replace("case", "Case "),
+                "quantity": QUANTITY_NAMES[r["quantity"]],
+                "medium": num(r["coarse"]),
+                "fine": num(r["medium"]),
+                "reference": num(r["fine"]),
+                "order": num(r["order"], "{:.2f}") or "none",
+                "extrapolated": num(r["extrapolated"]),
+                "GCI (reference)": num(100 * r["gci_fine"], "{:.2f} %"),
+                "change fine to reference": num(100 * r["change_fine"], "{:.2f} %"),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
 def run(out_dir) -> dict:
     """Write the tables and the figure into ``out_dir`` (the docs build calls this)."""
     out = Path(out_dir)
@@ -246,6 +282,7 @@ def run(out_dir) -> dict:
     display_table(t).to_csv(out / "grid_convergence_table.csv", index=False)
     gci = orders(t)
     gci.to_csv(out / "grid_convergence_gci.csv", index=False, float_format="%.6g")
+    display_orders(gci).to_csv(out / "grid_convergence_gci_table.csv", index=False)
     dom = domain_effect(t)
     dom.to_csv(out / "grid_convergence_domain.csv", index=False, float_format="%.6g")
     fig = figure(t)
