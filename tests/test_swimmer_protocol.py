@@ -89,7 +89,7 @@ def test_a_third_swimmer_satisfies_the_protocol_but_no_solver_takes_it():
         (simulate, "SlotCarModel \\(or a ChainModel\\)"),
         (simulate_chain, "ChainModel"),
         (periodic_orbit, "SlotCarModel"),
-        (harmonic_balance, "SlotCarModel"),
+        (harmonic_balance, "SlotCarModel \\(or a ChainModel\\)"),
         (chain_orbit, "ChainModel"),
     ):
         with pytest.raises(TypeError) as info:
@@ -108,8 +108,8 @@ def test_wrong_models_are_refused_by_name(slot, chain):
         chain_orbit(slot)
     with pytest.raises(TypeError, match=r"^model must be a SlotCarModel, got ChainModel$"):
         periodic_orbit(chain)
-    with pytest.raises(TypeError, match=r"^model must be a SlotCarModel, got ChainModel$"):
-        harmonic_balance(chain)
+    with pytest.raises(TypeError, match=r"^model must be a SlotCarModel \(or a ChainModel\), got"):
+        harmonic_balance(Params.table1())
 
 
 def test_simulate_dispatches_on_the_family_not_the_class(chain):

@@ -7,7 +7,8 @@
   periodic orbit for a free head (heading change per stroke ``Delta``);
   :func:`optimal_gait`: the gait that maximises speed or minimises the cost
   of transport, in one NLP;
-* :func:`harmonic_balance`: the orbit as a truncated Fourier series;
+* :func:`harmonic_balance`: the orbit as a truncated Fourier series (of a
+  chain swimmer too, :class:`ChainHarmonicBalanceResult`);
 * :func:`continuation`: a branch of orbits in ``a``, ``omega`` or the drag,
   on a grid or by pseudo-arclength (:class:`ArclengthSolver`) through folds;
 * :func:`sweep`: an ``a x omega`` map, on any executor;
@@ -38,6 +39,7 @@ _EXPORTS: dict[str, str] = {
     "optimal_gait": "nhswim.steady._optimal_gait",
     "PeriodicOrbit": "nhswim.steady._periodic_orbit",
     "periodic_orbit": "nhswim.steady._periodic_orbit",
+    "ChainHarmonicBalanceResult": "nhswim.steady._chain_hb_result",
     "ChainOrbit": "nhswim.steady._relative_orbit",
     "ChainOrbitProblem": "nhswim.steady._relative_orbit",
     "chain_orbit": "nhswim.steady._chain_orbit",
@@ -47,6 +49,7 @@ _EXPORTS: dict[str, str] = {
 __all__ = [
     "ArclengthSolver",
     "BranchPoint",
+    "ChainHarmonicBalanceResult",
     "ChainOrbit",
     "ChainOrbitProblem",
     "CollocationScheme",
@@ -73,6 +76,7 @@ del lazy_exports
 if TYPE_CHECKING:
     from nhswim.steady._arclength import ArclengthSolver, BranchPoint, ContinuationError
     from nhswim.steady._calibration import DragCalibration, calibrate_drag
+    from nhswim.steady._chain_hb_result import ChainHarmonicBalanceResult
     from nhswim.steady._chain_orbit import chain_orbit
     from nhswim.steady._collocation import CollocationScheme
     from nhswim.steady._continuation import continuation

@@ -31,6 +31,7 @@ import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, cast, overload
 
 import casadi as ca
 import numpy as np
@@ -41,7 +42,7 @@ from nhswim._errors import CONVERGED, ConvergenceError
 from nhswim.integrate._stroke import SteadyState, SteadyStateAttributes, parabolic_peak
 from nhswim.model._drag import drag_force, drag_force_numpy
 from nhswim.model._params import Params
-from nhswim.model._protocol import SLOT_CAR, swimmer_family
+from nhswim.model._protocol import CHAIN, SLOT_CAR, swimmer_family
 from nhswim.model._slotcar import PARAMETER_SYMBOLS, SlotCarModel
 from nhswim.steady._arguments import (
     check_hb_size,
@@ -64,6 +65,10 @@ from nhswim.steady._hb_system import (
     default_samples,
 )
 from nhswim.steady._orbit_problem import PARAMETERS, parameter_vector
+
+if TYPE_CHECKING:
+    from nhswim.model._chain_model import ChainModel
+    from nhswim.steady._chain_hb_result import ChainHarmonicBalanceResult
 
 __all__ = ["HarmonicBalanceResult", "harmonic_balance", "default_samples"]
 
@@ -386,6 +391,7 @@ def _summary(model: SlotCarModel, vec: np.ndarray, H: int) -> SteadyState:
 
 
 # ----------------------------------------------------------------------------- solve
+@overload
 def harmonic_balance(
     model: SlotCarModel,
     harmonics: int = 1,
@@ -393,53 +399,101 @@ def harmonic_balance(
     hold_speed: bool | None = None,
     samples: int | None = None,
     initial=None,
-    solver: str = "ipopt",
+    solver: str | None = None,
     tol: float = 1e-12,
     ipopt_options: Mapping | None = None,
     allow_large: bool = False,
-) -> HarmonicBalanceResult:
+) -> HarmonicBalanceResult: ...
+
+
+@overload
+def harmonic_balance(
+    model: ChainModel,
+    harmonics: int = 1,
+    *,
+    hold_speed: bool | None = None,
+    samples: int | None = None,
+    initial=None,
+    solver: str | None = None,
+    tol: float = 1e-12,
+    ipopt_options: Mapping | None = None,
+    allow_large: bool = False,
+) -> ChainHarmonicBalanceResult: ...
+
+
+def harmonic_balance(
+    model: SlotCarModel | ChainModel,
+    harmonics: int = 1,
+    *,
+    hold_speed: bool | None = None,
+    samples: int | None = None,
+    initial=None,
+    solver: str | None = None,
+    tol: float = 1e-12,
+    ipopt_options: Mapping | None = None,
+    allow_large: bool = False,
+) -> HarmonicBalanceResult | ChainHarmonicBalanceResult:
     """Periodic steady swim by harmonic balance.
 
     Parameters
     ----------
-    model : SlotCarModel
+    model : SlotCarModel or ChainModel
         Full or truncated (cubic) model; its ``omega`` sets the base frequency.
+        A :class:`~nhswim.model.ChainModel` is balanced in its reduced state
+        (the states :func:`~nhswim.steady.chain_orbit` treats as periodic:
+        heading, passive joints, independent velocities; for a free head
+        the relative periodic stroke, heading change per stroke an unknown)
+        at its own gait, and returns a
+        :class:`~nhswim.steady.ChainHarmonicBalanceResult`; see the
+        documentation page "Chain swimmers" for the method and its
+        measured convergence.
     harmonics : int
         Number ``H >= 1`` of retained harmonics of ``theta`` (and of ``v``
-        unless the speed is held).
+        unless the speed is held; of every reduced state of a chain).
     hold_speed : bool, optional
         Hold ``v = U_s`` constant (the paper's ansatz). Default: true for
         ``H = 1``, false otherwise. The mean ``theta_mean`` is always an
         unknown, balanced by the mean of the angle equation (it comes out
-        zero for the symmetric stroke).
+        zero for the symmetric stroke). Slot car only: a chain takes
+        ``None`` or ``False``.
     samples : int, optional
         Collocation times per stroke ``N >= 2H + 1``; by default enough to
-        be alias-free for the cubic model.
+        be alias-free for the cubic model (``max(32, 16 H)`` for the full
+        model and for a chain).
     initial : HarmonicBalanceResult, SteadyState, SimulationResult, mapping or array, optional
         Warm start: another result (of any ``H``; its coefficients are
         truncated or padded), a steady state or mapping with ``U_s``,
         ``theta_mean``, ``theta_c``, ``theta_s``, or a coefficient vector as
         returned by :meth:`HarmonicBalanceResult.as_vector`. Default: the
         linear ``theta`` response at the speed that balances the mean of
-        ``dv/dt``.
-    solver : {"ipopt", "newton"}
-        IPOPT on the square equality system with zero objective (default:
-        globalised by its filter line search), or CasADi's plain Newton
-        root finder (faster per solve, no globalisation).
+        ``dv/dt``. For a chain: its own result (of any ``H``), a
+        :class:`~nhswim.steady.ChainOrbit` or a coefficient vector
+        (:meth:`~nhswim.steady.ChainHarmonicBalanceResult.as_vector`);
+        default: the last of 40 strokes of a run from rest.
+    solver : {"ipopt", "newton", "auto"}, optional
+        IPOPT on the square equality system with zero objective (the slot
+        car's default: globalised by its filter line search), or CasADi's
+        plain Newton root finder (faster per solve, no globalisation), or
+        Newton and then IPOPT from the same guess where Newton does not
+        reach ``tol`` (``"auto"``, a chain's default, as for
+        :func:`~nhswim.steady.chain_orbit`).
     tol : float
         Largest accepted absolute projected residual (0 < tol < 1); also
         IPOPT's ``tol`` and ``constr_viol_tol``.
     ipopt_options : mapping, optional
         Further IPOPT options (e.g. ``{"max_iter": 20}``); for
-        ``solver="newton"`` the options of :func:`casadi.rootfinder`.
+        ``solver="newton"`` the options of :func:`casadi.rootfinder` (none
+        with ``solver="auto"``).
     allow_large : bool
         Solve even when ``harmonics * samples`` is above the size bound
         40,000 (``harmonics = 50`` with the full model's default 800
-        samples; about three minutes to build and solve).
+        samples; about three minutes to build and solve); for a chain the
+        bound is on ``harmonics * samples * states`` (``harmonics = 35``
+        for the three-link swimmer's two states).
 
     Returns
     -------
-    HarmonicBalanceResult
+    HarmonicBalanceResult or ChainHarmonicBalanceResult
 
     Raises
     ------
@@ -448,7 +502,10 @@ def harmonic_balance(
         integer, a string for ``initial``), named.
     ValueError
         On a bad argument, naming it and its allowed range, and on a system
-        above the size bound without ``allow_large``.
+        above the size bound without ``allow_large``; for a chain without a
+        driven joint (no stroke fixes the phase and the period) or a free
+        head with a drag along the world ``x`` axis (no rotation
+        invariance, so no relative periodic stroke).
     SolverOptionError
         When the solver rejects an option of ``ipopt_options`` (also a
         :class:`ValueError`).
@@ -462,6 +519,8 @@ def harmonic_balance(
     nhswim.simulate : The stroke as the end of a run from rest.
     nhswim.continuation : Collocation orbits along a parameter.
     nhswim.HarmonicBalanceResult : What it returns.
+    nhswim.steady.chain_orbit : A chain's stroke by collocation.
+    nhswim.steady.ChainHarmonicBalanceResult : What a chain's balance returns.
 
     Examples
     --------
@@ -480,8 +539,37 @@ def harmonic_balance(
     0.0747004 0.0747004
     >>> hb.max_residual < 1e-12
     True
+
+    The slot car written as a chain (:func:`~nhswim.model.slot_car_spec`)
+    balances the same equations in the state ``(theta, x_dot)``: at the
+    same ``H`` and ``N`` its coefficients are the slot car's to round-off.
+
+    >>> from nhswim.model import ChainModel, slot_car_spec
+    >>> chain = harmonic_balance(ChainModel(slot_car_spec(Params.table1())), 2)
+    >>> chain.names, chain.solver, chain.samples == hb.samples
+    (('theta', 'x_dot'), 'newton', True)
+    >>> print(f"{chain.mean_speed:.7f}")  # m/s
+    0.5679998
+    >>> diff = (chain.coefficients.x_dot_cos - hb.coefficients.v_cos).abs().max()
+    >>> bool(diff < 1e-14)
+    True
     """
-    swimmer_family("model", model, (SLOT_CAR,))
+    if swimmer_family("model", model, (SLOT_CAR, CHAIN)) == CHAIN:
+        from nhswim.steady._chain_hb import chain_harmonic_balance
+
+        return chain_harmonic_balance(
+            cast("ChainModel", model),
+            harmonics,
+            hold_speed=hold_speed,
+            samples=samples,
+            initial=initial,
+            solver=solver,
+            tol=tol,
+            ipopt_options=ipopt_options,
+            allow_large=allow_large,
+        )
+    model = cast("SlotCarModel", model)
+    solver = "ipopt" if solver is None else solver
     H = integer("harmonics", harmonics, 1)
     hold_speed = H == 1 if hold_speed is None else flag("hold_speed", hold_speed)
     if samples is None:
