@@ -246,3 +246,40 @@ def test_calibrate_swimmer_bad_input_is_one_line_exit_2(capsys, argv, message):
     assert main(["calibrate", *argv]) == 2
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1
+
+
+def test_hb_swimmer_json_is_the_library_balance(tmp_path, capsys):
+    """``hb --swimmer``: the described document of the chain's balance, from a file too."""
+    from nhswim import harmonic_balance
+    from nhswim.model import ChainModel
+
+    path = tmp_path / "mine.toml"
+    path.write_text(THREE_LINK)
+    doc = _json(capsys, ["hb", "--swimmer", str(path), "--harmonics", "4", "--json"])
+    lib = harmonic_balance(ChainModel(load_swimmer("three-link")), 4)
+    assert doc["mean_speed"] == pytest.approx(lib.mean_speed, abs=1e-15)
+    assert doc["harmonics"] == 4 and doc["samples"] == 64 and doc["status"] == "converged"
+    assert doc["units"]["mean_speed"] == "m/s" and doc["settings"]["swimmer"] == str(path)
+    assert doc["parameters"]["gait"]["a1"] == 0.2 and "provenance" in doc
+    # the slot car as a chain: the slot car's own balance with the speed free (1e-14 m/s)
+    slot = _json(capsys, ["hb", "--harmonics", "2", "--free-speed", "--json"])
+    chain = _json(capsys, ["hb", "--swimmer", "slotcar", "--harmonics", "2", "--json"])
+    assert chain["U_s"] == pytest.approx(slot["U_s"], abs=1e-14)
+    assert main(["hb", "--swimmer", "three-link", "--a", "0.25"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("nhswim hb: swimmer three-link (slot head, full), H = 1")
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--swimmer", "sleigh"], "no driven joint"),
+        (["--swimmer", "nosuch.toml"], "neither a built-in"),
+        (["--swimmer", "three-link", "--m1", "3"], "--m1: not an option"),
+        (["--swimmer", "three-link", "--harmonics", "40"], "add --allow-large"),
+    ],
+)
+def test_hb_swimmer_bad_input_is_one_line_exit_2(capsys, argv, message):
+    assert main(["hb", *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1

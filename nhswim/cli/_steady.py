@@ -130,9 +130,13 @@ def _add_hb(subparsers) -> None:
         help="harmonic balance (Fourier series in v and theta)",
         description="Solve the steady state by harmonic balance: v and theta as truncated "
         "Fourier series, residuals by trigonometric collocation, solved with IPOPT. With "
-        "--harmonics 1 (the default) the speed is held constant, as in the paper.",
+        "--harmonics 1 (the default) the speed is held constant, as in the paper. With "
+        "--swimmer, a chain swimmer's reduced state (heading, passive joints, velocities) "
+        "as Fourier series, solved by Newton's method (IPOPT where it fails); its states all "
+        "carry the harmonics.",
     )
     add_model_options(h)
+    add_swimmer_option(h)
     h.add_argument(
         "--harmonics",
         type=Number(int, 1, cap=MAX_HARMONICS, cost="memory grows as H^2: 4.7 GB at H = 50"),
@@ -279,6 +283,8 @@ def run_periodic(args) -> int:
 def run_hb(args) -> int:
     from nhswim.steady import harmonic_balance
 
+    if args.swimmer is not None:  # chain swimmers
+        return _swimmer.run_hb(args)
     model = model_from(args)
     res = harmonic_balance(
         model,

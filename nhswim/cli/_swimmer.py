@@ -1,4 +1,4 @@
-"""``--swimmer NAME|FILE``: chain swimmers in ``simulate``, ``periodic`` and ``sweep``.
+"""``--swimmer NAME|FILE``: chain swimmers in ``simulate``, ``periodic``, ``hb`` and ``sweep``.
 
 ``slotcar`` is the slot car of the parameter options (``--preset``, ``--a``,
 ``--m1``, ...) built as a two-link chain; any other swimmer (a built-in name
@@ -20,7 +20,14 @@ from nhswim.model._params import _RANGES
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["chain_model_from", "run_calibrate", "run_periodic", "run_simulate", "run_sweep"]
+__all__ = [
+    "chain_model_from",
+    "run_calibrate",
+    "run_hb",
+    "run_periodic",
+    "run_simulate",
+    "run_sweep",
+]
 
 _OVERRIDES = ("a", "omega", "drag")
 
@@ -172,6 +179,58 @@ def run_periodic(args) -> int:
         print(line)
     print(f"  Floquet |mu| = {mult}  ({'stable' if orbit.stable else 'UNSTABLE'})")
     print(f"  {orbit.status} in {orbit.iterations} iterations, residual {orbit.residual:.1e}")
+    return 0
+
+
+def run_hb(args) -> int:
+    """``nhswim hb --swimmer ...``: the reduced state as Fourier series, Newton then IPOPT."""
+    import inspect
+
+    from nhswim._bounds import MAX_HB_SIZE
+    from nhswim._provenance import describe
+    from nhswim.cli._types import MACHINE, UsageError
+    from nhswim.steady import harmonic_balance
+    from nhswim.steady._chain_hb import chain_default_samples
+
+    model = chain_model_from(args)
+    allow_large = bool(getattr(args, "allow_large", False))
+    states = len([n for n in model.state_names if n not in ("x", "y")])
+    size = args.harmonics * chain_default_samples(args.harmonics) * states
+    if size > MAX_HB_SIZE and not allow_large:
+        raise UsageError(
+            f"--harmonics {args.harmonics}: harmonics x samples x states = {size} is above "
+            f"{MAX_HB_SIZE}, the size bound for a {MACHINE} machine; add --allow-large to go "
+            "past it deliberately"
+        )
+    res = harmonic_balance(model, harmonics=args.harmonics, allow_large=allow_large)
+    if args.json:
+        settings = {
+            "method": "harmonic balance of the reduced state, trigonometric collocation "
+            "(residual projected on the harmonics)",
+            "harmonics": res.harmonics,
+            "samples": res.samples,
+            "solver": res.solver,
+            # the tolerance harmonic_balance was called with (its default)
+            "tol": inspect.signature(harmonic_balance).parameters["tol"].default,
+            "model": args.model,
+            "swimmer": args.swimmer,
+        }
+        _dump(describe(res.summary(), parameters=_parameters(args, model), settings=settings))
+        return 0
+    print(
+        f"nhswim hb: swimmer {model.spec.name} ({model.head} head, {model.kind}), "
+        f"H = {res.harmonics}, {res.samples} samples"
+    )
+    print(
+        f"  mean speed   = {res.mean_speed:.10g} m/s, turning {res.heading_change:.6g} rad "
+        "per stroke"
+    )
+    for line in _efficiency_lines(res.efficiency):
+        print(line)
+    print(
+        f"  {res.status} ({res.solver}) in {res.iterations} iterations, "
+        f"residual {res.max_residual:.1e}"
+    )
     return 0
 
 
