@@ -169,6 +169,7 @@ _EXPORTS: dict[str, str] = {
     "write_snapshot": "nhswim.cfd.runs._snapshots",
     # runs.table
     "run_table": "nhswim.cfd.runs.table",
+    "bracket_speed": "nhswim.cfd.runs.bracket",
     "scaled_speeds": "nhswim.cfd.runs.table",
     "TABLE2_WARM_FROM": "nhswim.cfd.runs.table",
     # verification.convergence
