@@ -611,6 +611,15 @@ def register(subparsers) -> None:
     add_allow_large(p)
     p.set_defaults(func=_run)
 
+    from nhswim.cfd import _cli_bracket
+
+    def _common(q) -> None:
+        _no_progress(q)
+        _json(q)
+
+    _cli_bracket.add_parser(sub, _common)
+    sub.choices["bracket"].set_defaults(func=_blowup_guard(_cli_bracket.run))
+
     p = sub.add_parser(
         "resume",
         help="continue a run from its newest valid checkpoint",

@@ -83,3 +83,24 @@ def test_bad_input_is_refused_by_name(tmp_path, kwargs, field):
     with pytest.raises(ValueError, match=field):
         bracket_speed("case4", tmp_path / "b", **kwargs)
     assert not (tmp_path / "b").exists()
+
+
+def test_the_command_line_runs_a_bracket_and_refuses_bad_input(tmp_path, capsys):
+    import json
+
+    from nhswim.cli import main
+
+    root = str(tmp_path / "b")
+    argv = ["cfd", "bracket", "case4", root, "--below", "0.1", "--above", "0.4"]
+    small = ["--chunk", "1", "--max-periods", "1", "--resolution", "C0", "--no-progress"]
+    assert main([*argv, *small, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["periods"] == 1 and out["closed"] is False and len(out["history"]) == 1
+    assert out["history"][0]["U_below"] < out["history"][0]["U_above"]
+    for bad in (["--below", "0.5"], ["--tol", "0"], ["--jobs", "3"]):
+        try:
+            code = main([*argv, *small, *bad])
+        except SystemExit as exc:  # argparse's own refusals
+            code = exc.code
+        err = capsys.readouterr().err
+        assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
