@@ -130,6 +130,8 @@ _STUDIES: dict[str, tuple[str, ...]] = {
     ),
     "validation_fn_gap": (),
     "cfd_convergence": (),
+    "cfd_grid_convergence": (),
+    "cfd_bracket": (),
     "landing_figure": (),
     "cfd_performance": (),
 }
