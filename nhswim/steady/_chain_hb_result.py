@@ -25,7 +25,7 @@ class ChainHarmonicBalanceResult:
         The gait vector (``model.gait_names``).
     names : tuple of str
         The reduced state's entries (the head's position left out), as
-        :attr:`nhswim.steady.ChainOrbitProblem.names`.
+        ``names`` of :class:`nhswim.steady.ChainOrbitProblem`.
     coefficients : pandas.DataFrame
         Columns ``k`` (the harmonic, 0 to ``H``) and ``<name>_cos``,
         ``<name>_sin`` per state (SI: rad, rad/s, m/s); row ``k = 0`` holds
