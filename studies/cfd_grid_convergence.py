@@ -14,8 +14,10 @@ the paper's Case 2 at R1, R2 and R3.
 The run folders are not committed; their summary is, at
 ``docs/cfd/_static/slotcar/grid_convergence.csv``.  ``--collect FOLDER ...``
 rewrites it from run folders (``nhswim cfd run case2 --resolution reference
---forcing sharp RUNDIR``, and so on), and ``--domain`` adds the rows of a
-domain study (the same case and grid with ``--domain-scale``).
+--forcing sharp RUNDIR``, and so on), and a folder of the same case and grid
+with ``--domain-scale`` is a row of the domain study; ``--bracket BELOW
+ABOVE`` adds a row from a run from below and one from above (the mid-point
+of their last common period, with half their gap as the bound).
 
 Writes ``grid_convergence.csv`` (the rows), ``grid_convergence_gci.csv``
 (order, extrapolation and index per case and quantity),
@@ -89,8 +91,48 @@ def collect(folders) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def collect_bracket(below, above) -> dict:
+    """One row from a run from below and one from above (:func:`nhswim.cfd.bracket_speed`).
+
+    The speed is the mid-point of their last common period's means and the
+    bound half their relative gap; the amplitudes and the zero point are the
+    two runs' means.
+    """
+    from nhswim.cfd import period_table, read_series
+
+    rows = collect([below, above])
+    u = []
+    for folder in (below, above):
+        cfg = run_status(folder)["config"]
+        tab = period_table(read_series(folder), float(slotcar_case(cfg["case"])["period"]))
+        u.append(tab["U_mean"].to_numpy(float))
+    n = min(len(u[0]), len(u[1]))
+    lo, hi = float(u[0][n - 1]), float(u[1][n - 1])
+    row = rows.iloc[0].to_dict()
+    mid = 0.5 * (lo + hi)
+    row.update(
+        initial_speed=float(rows["initial_speed"].iloc[0]),
+        steady=abs(hi - lo) / mid <= 0.005,
+        state="bracket",
+        periods_run=n,
+        U_s=mid,
+        U_s_limit=mid,
+        U_s_bound=0.5 * abs(hi - lo) / mid,
+        **{q: float(rows[q].mean()) for q in QUANTITIES[2:]},
+    )
+    return row
+
+
+def best(t: pd.DataFrame) -> pd.DataFrame:
+    """One row per case, grid and domain: the bracket where there is one, else the one run."""
+    t = t.assign(_rank=(t["state"] != "bracket").astype(int)).sort_values("_rank")
+    keep = t.drop_duplicates(["case", "resolution", "domain_scale"], keep="first")
+    return keep.drop(columns="_rank").sort_values(["case", "domain_scale", "d_min"])
+
+
 def orders(t: pd.DataFrame) -> pd.DataFrame:
     """Order, extrapolation and GCI per case and quantity, from its three finest grids."""
+    t = best(t)
     base = t[t["domain_scale"] == 1.0]
     rows = []
     for case, g in base.groupby("case"):
@@ -114,6 +156,7 @@ def orders(t: pd.DataFrame) -> pd.DataFrame:
 
 def domain_effect(t: pd.DataFrame) -> pd.DataFrame:
     """The limit speed of each widened domain against the same case and grid at scale 1."""
+    t = best(t)
     rows = []
     for (case, res), g in t.groupby(["case", "resolution"]):
         base = g[g["domain_scale"] == 1.0]
@@ -166,6 +209,7 @@ def figure(t: pd.DataFrame):
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    t = best(t)
     base = t[t["domain_scale"] == 1.0]
     diffuse = diffuse_rows(sorted(base["case"].unique()))
     for case, g in base.groupby("case"):
@@ -214,6 +258,7 @@ DISPLAY = {
     "cells_per_chord": "cells per chord",
     "initial_speed": ":math:`U(0)` [L/T]",
     "periods_run": "periods",
+    "state": "speed from",
     "steady": "steady",
     "U_s": ":math:`U_s` [L/T]",
     "U_s_limit": "limit [L/T]",
@@ -228,6 +273,7 @@ def display_table(t: pd.DataFrame) -> pd.DataFrame:
     """The rows as the documentation shows them (scale-1 domains only)."""
     d = t[t["domain_scale"] == 1.0][list(DISPLAY)].copy()
     d["steady"] = d["steady"].astype(bool).map({True: "yes", False: "no"})
+    d["state"] = d["state"].map(lambda x: "two runs" if x == "bracket" else "one run, fit")
     d["cells_per_chord"] = d["cells_per_chord"].map(lambda x: f"{x:.0f}")
     d["U_s_bound"] = d["U_s_bound"].map(lambda x: "" if pd.isna(x) else f"{100 * x:.2f} %")
     for q in ("initial_speed", "U_s", "U_s_limit", *QUANTITIES[2:]):
@@ -303,9 +349,19 @@ def main(argv=None) -> int:
         metavar="FOLDER",
         help=f"rewrite {SUMMARY.name} from these run folders first",
     )
+    ap.add_argument(
+        "--bracket",
+        nargs=2,
+        action="append",
+        metavar=("BELOW", "ABOVE"),
+        help="with --collect: also a row from a run from below and one from above",
+    )
     args = ap.parse_args(argv)
     if args.collect:
-        collect(args.collect).to_csv(SUMMARY, index=False, float_format="%.8g")
+        t = collect(args.collect)
+        if args.bracket:
+            t = pd.concat([t, pd.DataFrame([collect_bracket(*b) for b in args.bracket])])
+        t.to_csv(SUMMARY, index=False, float_format="%.8g")
         print(f"wrote {SUMMARY}")
     res = run(args.out_dir)
     if res["rows"]:
