@@ -618,7 +618,9 @@ def register(subparsers) -> None:
         _json(q)
 
     _cli_bracket.add_parser(sub, _common)
-    sub.choices["bracket"].set_defaults(func=_blowup_guard(_cli_bracket.run))
+    sub.choices["bracket"].set_defaults(
+        func=_blowup_guard(lambda args: _cli_bracket.run(args, _print))
+    )
 
     p = sub.add_parser(
         "resume",

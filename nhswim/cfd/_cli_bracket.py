@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from pathlib import Path
 
 from nhswim.cli._types import Number
@@ -64,11 +65,10 @@ def add_parser(sub, common) -> None:
     p.set_defaults(func=run)
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run the bracket and print its result."""
+def run(args: argparse.Namespace, printer: Callable[..., None]) -> int:
+    """Run the bracket and print its result with ``printer(result, as_json, args)``."""
     from concurrent.futures import ProcessPoolExecutor
 
-    from nhswim.cfd._cli import _print
     from nhswim.cfd.runs.bracket import bracket_speed
 
     opts = {
@@ -90,5 +90,5 @@ def run(args: argparse.Namespace) -> int:
             res = bracket_speed(args.case, args.root, executor=pool, **kw)
     else:
         res = bracket_speed(args.case, args.root, **kw)
-    _print(res, args.json, args)
+    printer(res, args.json, args)
     return 0
