@@ -167,18 +167,10 @@ class ChainHarmonicBalanceResult:
 
     def summary(self) -> dict:
         """JSON-friendly summary (the keys of :meth:`ChainOrbit.summary` where they apply)."""
-        m = self._model
+        from nhswim.steady._relative_orbit import motion_summary
+
         out: dict[str, Any] = {
-            "swimmer": m.spec.name,
-            "head": m.head,
-            "model": m.kind,
-            "gait": dict(zip(m.gait_names, map(float, self.gait), strict=True)),
-            "mean_speed": self.mean_speed,
-            "U_s": self.mean_speed,
-            "mean_velocity": [float(v) for v in self.mean_velocity],
-            "heading_change": self.heading_change,
-            "turning_rate": self.turning_rate,
-            "turning_per_stroke": self.heading_change,
+            **motion_summary(self._model, self),
             "harmonics": self.harmonics,
             "samples": self.samples,
             "solver": self.solver,

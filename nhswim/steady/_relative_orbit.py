@@ -498,18 +498,8 @@ class ChainOrbit:
 
     def summary(self) -> dict:
         """JSON-friendly summary."""
-        m = self.problem.model
         out: dict[str, Any] = {
-            "swimmer": m.spec.name,
-            "head": m.head,
-            "model": m.kind,
-            "gait": dict(zip(m.gait_names, map(float, self.gait), strict=True)),
-            "mean_speed": self.mean_speed,
-            "U_s": self.mean_speed,
-            "mean_velocity": [float(v) for v in self.mean_velocity],
-            "heading_change": self.heading_change,
-            "turning_rate": self.turning_rate,
-            "turning_per_stroke": self.heading_change,
+            **motion_summary(self.problem.model, self),
             "stable": bool(self.stable),
             "floquet_abs_max": float(np.max(np.abs(self.floquet_multipliers)))
             if self.floquet_multipliers.size
@@ -522,6 +512,26 @@ class ChainOrbit:
         }
         out.update(self.efficiency.as_dict())
         return out
+
+
+def motion_summary(m, result) -> dict[str, Any]:
+    """The swimmer and the mean motion of a chain's steady stroke, as summaries report them.
+
+    ``result`` has ``gait``, ``mean_speed``, ``mean_velocity``,
+    ``heading_change`` and ``turning_rate`` (an orbit or a harmonic balance).
+    """
+    return {
+        "swimmer": m.spec.name,
+        "head": m.head,
+        "model": m.kind,
+        "gait": dict(zip(m.gait_names, map(float, result.gait), strict=True)),
+        "mean_speed": result.mean_speed,
+        "U_s": result.mean_speed,
+        "mean_velocity": [float(v) for v in result.mean_velocity],
+        "heading_change": result.heading_change,
+        "turning_rate": result.turning_rate,
+        "turning_per_stroke": result.heading_change,
+    }
 
 
 def make_chain_orbit(prob, w, g, status="", iters=0, elapsed=0.0, residual=math.nan) -> ChainOrbit:
