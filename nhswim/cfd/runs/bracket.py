@@ -45,7 +45,8 @@ def _advance(
     path = Path(folder)
     if (path / "config.json").exists():
         if run_status(path).get("t", 0.0) < t_end - 1e-9:
-            resume(path, t_end=t_end, progress=False)
+            # a folder's own stopping rule stays off (a folder started by hand may have it on)
+            resume(path, t_end=t_end, min_periods=options["min_periods"], progress=False)
     elif warm is None:
         run_case(case, path, progress=False, t_end=t_end, initial_speed=speed, **options)
     else:
