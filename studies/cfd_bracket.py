@@ -86,6 +86,15 @@ def analyse(t: pd.DataFrame, *, tol: float = 5e-3, min_periods: int = 20) -> dic
     }
 
 
+def _label(name: str) -> str:
+    """``case4_medium_sharp`` as words: ``Case 4, medium grid, wall on the fin``."""
+    parts = name.split("_")
+    words = [parts[0].replace("case", "Case ")]
+    words += [f"{p} grid" for p in parts[1:] if p not in ("sharp", "diffuse")]
+    words += ["wall on the fin" if "sharp" in parts else "diffuse forcing"]
+    return ", ".join(words)
+
+
 def figure(name: str, res: dict):
     """Both runs' period means, the bracket's mid-point and the one-run stops."""
     import matplotlib.pyplot as plt
@@ -109,7 +118,7 @@ def figure(name: str, res: dict):
             )
     ax.set_xlabel("stroke period")
     ax.set_ylabel(r"period-mean speed $U$ [$L/T$]")
-    ax.set_title(f"Approach to steady swimming from both sides ({name})", fontsize=10)
+    ax.set_title(f"Approach to steady swimming from both sides: {_label(name)}", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper right")
     return fig
