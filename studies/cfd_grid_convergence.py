@@ -61,7 +61,12 @@ def collect(folders) -> pd.DataFrame:
         summ = st.get("swim_summary") or {}
         nums = summ.get("numbers", {})
         swim = summ.get("swim", {})
-        periods = pd.read_csv(folder / "periods.csv")
+        if (folder / "periods.csv").exists():
+            periods = pd.read_csv(folder / "periods.csv")
+        else:  # a run stopped before its end writes no period table: make it
+            from nhswim.cfd import period_table, read_series
+
+            periods = period_table(read_series(folder), float(slotcar_case(cfg["case"])["period"]))
         fit = speed_limit(periods, fit_periods=int(cfg.get("fit_periods", 20)))
         res = RESOLUTIONS[cfg["resolution"]]
         scale = float(cfg.get("domain_scale", 1.0))
