@@ -118,7 +118,7 @@ def figure(name: str, res: dict):
             )
     ax.set_xlabel("stroke period")
     ax.set_ylabel(r"period-mean speed $U$ [$L/T$]")
-    ax.set_title(f"Approach to steady swimming from both sides: {_label(name)}", fontsize=10)
+    ax.set_title(f"Approach to steady swimming from both sides\n{_label(name)}", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper right")
     return fig
