@@ -46,6 +46,7 @@ _COMPUTE = {
     "nhswim.model": ("SlotCarModel", "ChainModel"),
     "nhswim.validation": ("read_run", "validate"),
     "nhswim.cfd.runs.run": ("run_case", "resume", "run_status"),
+    "nhswim.cfd.runs.bracket": ("bracket_speed",),
     "nhswim.cfd.backend.bench": ("bench_step", "bench_ib"),
     "nhswim.cfd.verification.flows": ("taylor_green_space", "taylor_green_errors", "cavity_errors"),
     "nhswim.cfd.verification.immersed": ("cylinder_flow",),
@@ -84,6 +85,7 @@ def _prefixes(folder: Path) -> dict[tuple[str, ...], list[str]]:
         ("cfd", "resume"): [str(folder)],
         ("cfd", "status"): [str(folder)],
         ("cfd", "bench"): ["--nx", "64", "--ny", "32"],
+        ("cfd", "bracket"): ["case4", str(folder / "bracket"), "--below", "0.1", "--above", "0.2"],
     }
 
 

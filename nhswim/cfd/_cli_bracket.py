@@ -6,7 +6,8 @@ import argparse
 from collections.abc import Callable
 from pathlib import Path
 
-from nhswim.cli._types import Number
+from nhswim.cfd.slotcar.cases import SLOTCAR_CASES
+from nhswim.cli._types import Number, existing_dir
 
 __all__ = ["add_parser"]
 
@@ -22,7 +23,13 @@ def add_parser(sub, common) -> None:
         "mid-point's distance to it.  The two runs are ROOT/below and ROOT/above; calling "
         "it again continues them.",
     )
-    p.add_argument("case", help="a Table 2 slot-car case (case1 ... case4 or a full name)")
+    names = (*SLOTCAR_CASES, "case1", "case2", "case3", "case4")
+    p.add_argument(
+        "case",
+        choices=names,
+        metavar="case",
+        help=f"a Table 2 slot-car case ({', '.join(names)})",
+    )
     p.add_argument("root", type=Path, help="folder of the two runs (created)")
     speed = Number(float, 0.0, 10.0, lo_open=True)
     p.add_argument("--below", type=speed, required=True, help="initial speed below the limit [L/T]")
@@ -53,6 +60,7 @@ def add_parser(sub, common) -> None:
         "--from",
         dest="warm_start",
         metavar="RUNDIR",
+        type=existing_dir,
         help="start both runs from this slot-car run folder, at --below and --above",
     )
     p.add_argument(
