@@ -161,7 +161,7 @@ def bracket_speed(
         done = min(
             int(math.floor(run_status(f).get("t", 0.0) / period + 1e-6)) for f in folders.values()
         )
-        done = min(done, max_periods - chunk) if done >= max_periods else done
+        done = min(done, max_periods - chunk)  # at least one comparison, none past the end
     while True:
         done = min(done + chunk, max_periods)
         t_end = done * period
