@@ -46,6 +46,17 @@ FIN_CHORD = 0.1665  # L, every Table 2 row
 QUANTITIES = ("U_s_limit", "U_s", "theta_amplitude", "F_n_amplitude", "L_NH_mean_over_L2")
 
 
+def _periods(folder, cfg: dict) -> pd.DataFrame:
+    """The period table of a run folder, made from its series.
+
+    Made anew rather than read from ``periods.csv``, which a run writes when
+    it ends and which is stale once the run has been continued past that end.
+    """
+    from nhswim.cfd import period_table, read_series
+
+    return period_table(read_series(folder), float(slotcar_case(cfg["case"])["period"]))
+
+
 def collect(folders) -> pd.DataFrame:
     """One row per run folder: the grid, how the run started and ended, its numbers.
 
@@ -61,12 +72,7 @@ def collect(folders) -> pd.DataFrame:
         summ = st.get("swim_summary") or {}
         nums = summ.get("numbers", {})
         swim = summ.get("swim", {})
-        if (folder / "periods.csv").exists():
-            periods = pd.read_csv(folder / "periods.csv")
-        else:  # a run stopped before its end writes no period table: make it
-            from nhswim.cfd import period_table, read_series
-
-            periods = period_table(read_series(folder), float(slotcar_case(cfg["case"])["period"]))
+        periods = _periods(folder, cfg)
         fit = speed_limit(periods, fit_periods=int(cfg.get("fit_periods", 20)))
         res = RESOLUTIONS[cfg["resolution"]]
         scale = float(cfg.get("domain_scale", 1.0))
@@ -103,14 +109,11 @@ def collect_bracket(below, above) -> dict:
     bound half their relative gap; the amplitudes and the zero point are the
     two runs' means.
     """
-    from nhswim.cfd import period_table, read_series
-
     rows = collect([below, above])
-    u = []
-    for folder in (below, above):
-        cfg = run_status(folder)["config"]
-        tab = period_table(read_series(folder), float(slotcar_case(cfg["case"])["period"]))
-        u.append(tab["U_mean"].to_numpy(float))
+    u = [
+        _periods(folder, run_status(folder)["config"])["U_mean"].to_numpy(float)
+        for folder in (below, above)
+    ]
     n = min(len(u[0]), len(u[1]))
     lo, hi = float(u[0][n - 1]), float(u[1][n - 1])
     row = rows.iloc[0].to_dict()
