@@ -85,6 +85,13 @@ def test_bad_input_is_refused_by_name(tmp_path, kwargs, field):
     assert not (tmp_path / "b").exists()
 
 
+def test_a_root_that_cannot_be_created_is_refused_by_name(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(ValueError, match="root = .* cannot be created"):
+        bracket_speed("case4", blocker / "b", below=0.1, above=0.2, resolution="C0")
+
+
 def test_the_command_line_runs_a_bracket_and_refuses_bad_input(tmp_path, capsys):
     import json
 

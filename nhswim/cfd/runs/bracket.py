@@ -117,7 +117,8 @@ def bracket_speed(
     Raises
     ------
     ValueError
-        If an argument is out of its range (the message names it).
+        If an argument is out of its range (the message names it), or
+        ``root`` cannot be created.
 
     See Also
     --------
@@ -151,7 +152,10 @@ def bracket_speed(
         if key in options:
             raise ValueError(f"option {key!r} is set by bracket_speed itself")
     root = Path(root)
-    root.mkdir(parents=True, exist_ok=True)
+    try:  # before any computation: a bracket that cannot write is refused at once
+        root.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"root = {str(root)!r} cannot be created ({exc.strerror})") from None
     period = float(row["period"])
     folders = {"below": str(root / "below"), "above": str(root / "above")}
     common = {**options, "min_periods": min(max_periods + 1, 10000)}
