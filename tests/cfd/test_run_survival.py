@@ -175,12 +175,27 @@ def test_stale_and_foreign_locks(tmp_path, capsys):
     assert resume(f, progress=False, max_steps=1)["step"] == 7
 
 
+def _copy_live(src, dst):
+    """Copy a folder that is being written, as ``cp -r`` does: a file gone by the time
+    it is read (an atomic write's temporary, renamed meanwhile) is left out."""
+
+    def copy(s, d):
+        try:
+            shutil.copy2(s, d)
+        except FileNotFoundError:
+            pass
+
+    shutil.copytree(src, dst, copy_function=copy)
+
+
 def test_a_copy_of_a_live_runs_folder_is_its_own_run(tmp_path):
     f, g = tmp_path / "F", tmp_path / "G"
-    proc = _popen("cfd", "run", *CAVITY, str(f), "--t-end", "1000", "--checkpoint-every", "20")
+    # one checkpoint, written at once; after it only the status and the series change
+    argv = ["--t-end", "1000", "--checkpoint-every", "1000000", "--first-checkpoint", "0"]
+    proc = _popen("cfd", "run", *CAVITY, str(f), *argv)
     try:
         _wait_for(lambda: (f / "checkpoints" / "latest.json").exists(), proc=proc)
-        shutil.copytree(f, g)  # lock, status and all, while the original runs
+        _copy_live(f, g)  # lock, status and all, while the original runs
         assert run_status(f)["state"] == "running"
         st = run_status(g)
         assert st["state"] == "interrupted" and "copied from" in st["interrupted"]
