@@ -94,7 +94,9 @@ def integer(name: str, value: Any, lo: int, hi: int | None = None) -> int:
 
 def flag(name: str, value: Any) -> bool:
     """``value`` if it is a ``bool`` (Python's or NumPy's); :class:`TypeError` otherwise."""
-    if type(value).__name__ == "bool_" or isinstance(value, bool):
+    kind = type(value)
+    numpy_bool = kind.__module__ == "numpy" and kind.__name__ in ("bool", "bool_")
+    if numpy_bool or isinstance(value, bool):  # NumPy 2 names its type "bool", 1.x "bool_"
         return bool(value)
     raise TypeError(f"{name} must be True or False, got {_describe(value)}")
 

@@ -196,3 +196,18 @@ def test_check_size_says_how_to_pass_the_bound():
     check_size("n", 11, 10, unit="items", cost="1 s", allow_large=True)
     with pytest.raises(ValueError, match=r"^n = 11 items is above the bound of 10 \(1 s\); pass"):
         check_size("n", 11, 10, unit="items", cost="1 s", allow_large=False)
+
+
+@pytest.mark.parametrize("value", [np.True_, np.False_, True, False])
+def test_a_flag_takes_python_and_numpy_booleans(value):
+    from nhswim._checks import flag
+
+    assert flag("hold_speed", value) is bool(value)
+
+
+@pytest.mark.parametrize("value", [1, 0.0, "yes", None, np.int64(1)])
+def test_a_flag_refuses_what_is_not_a_boolean(value):
+    from nhswim._checks import flag
+
+    with pytest.raises(TypeError, match=r"^hold_speed must be True or False"):
+        flag("hold_speed", value)
