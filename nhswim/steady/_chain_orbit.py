@@ -158,7 +158,9 @@ def _guess(model: ChainModel, prob: ChainOrbitProblem, g, periods: int) -> np.nd
     from nhswim.integrate._chain_simulate import final_stroke
 
     n = max(64, 4 * prob.elements)
-    t, Z = final_stroke(model, g, periods, n, rtol=1e-8, atol=1e-10)
+    # a guess for Newton, which converges on the same orbit from it; tighter
+    # tolerances cost IDAS 2-3x the time and change the orbit by < 1e-13
+    t, Z = final_stroke(model, g, periods, n, rtol=1e-6, atol=1e-8)
     frame = pd.DataFrame({"t": t, **dict(zip(model.state_names, Z, strict=True))})
     return prob.guess_from(frame, 2 * math.pi / g[0])
 
