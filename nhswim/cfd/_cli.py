@@ -260,6 +260,27 @@ def _read_options(path: str | None) -> dict:
     return opts
 
 
+def _one_run_hint(res: dict, command: str) -> str | None:
+    """The line that says what a one-run steady verdict does and does not bound."""
+    swim = res.get("swim") or {}
+    if res.get("state") != "steady" or not swim.get("steady"):
+        return None
+    bound = swim.get("U_s_bound")
+    told = "" if bound is None else f" (bound {100 * bound:.2g} %)"
+    return (
+        f"nhswim cfd {command}: U_s is steady by the one-run fit{told}; a relaxation "
+        "slower than the periods fitted is not seen: 'nhswim cfd bracket' bounds U_s "
+        "from below and above"
+    )
+
+
+def _print_with_hint(res: dict, args: argparse.Namespace) -> None:
+    _print(res, args.json, args)
+    hint = _one_run_hint(res, args.cfd_command)
+    if hint is not None:
+        print(hint, file=sys.stderr)
+
+
 @_blowup_guard
 def _run(args) -> int:
     from nhswim.cfd.runs.run import run_case
@@ -279,7 +300,7 @@ def _run(args) -> int:
         warm_speed=args.warm_speed,
         **opts,
     )
-    _print(res, args.json, args)
+    _print_with_hint(res, args)
     return 0
 
 
@@ -294,7 +315,7 @@ def _resume(args) -> int:
         force_unlock=args.force_unlock,
         progress=_progress(args),
     )
-    _print(res, args.json, args)
+    _print_with_hint(res, args)
     return 0
 
 

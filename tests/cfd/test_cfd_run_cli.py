@@ -290,3 +290,15 @@ def test_a_folder_written_before_an_option_existed_resumes(tmp_path, monkeypatch
     assert res["step"] == 5
     with pytest.raises(ValueError, match="initial_speed: checkpoint 1.0 vs requested 0.5"):
         resume(f, initial_speed=0.5, progress=False)
+
+
+def test_a_one_run_steady_verdict_points_to_the_bracket():
+    from nhswim.cfd._cli import _one_run_hint
+
+    steady = {"state": "steady", "swim": {"steady": True, "U_s_bound": 0.0038}}
+    hint = _one_run_hint(steady, "run")
+    assert hint is not None and hint.startswith("nhswim cfd run: U_s is steady by the one-run")
+    assert "(bound 0.38 %)" in hint and "'nhswim cfd bracket'" in hint and "\n" not in hint
+    # nothing to say of a run that ended otherwise, or of a case that does not swim
+    assert _one_run_hint({"state": "finished", "swim": {"steady": False}}, "run") is None
+    assert _one_run_hint({"state": "steady"}, "resume") is None
