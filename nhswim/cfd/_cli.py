@@ -241,7 +241,6 @@ _RUN_OPTIONS = (
     "initial_speed",
     "forcing",
     "domain_scale",
-    "mass_scale",
     "first_checkpoint_s",
 )
 
@@ -528,13 +527,6 @@ def register(subparsers) -> None:
         type=Number(float, 1.0, 8.0),
         help="slot-car cases: the far field's size over the resolution's, in [1, 8], "
         "with the same fine box and no larger growth ratio (default 1)",
-    )
-    p.add_argument(
-        "--mass-scale",
-        type=Number(float, 0.0, 1.0, lo_open=True),
-        help="slot-car cases: the mass in the swimming-speed equation over the slot "
-        "car's, in (0, 1] (default 1); a lighter swimmer approaches its speed sooner, "
-        "for a start to be continued with --from at 1",
     )
     p.add_argument(
         "--max-periods",

@@ -202,18 +202,3 @@ def test_case_table_on_an_executor_equals_the_serial_runs(tmp_path):
         assert read_series(tmp_path / "par" / c).equals(read_series(tmp_path / "ser" / c))
     with pytest.raises(ValueError, match="case"):
         run_table(["case4", "nocase"], tmp_path / "bad", **opts)
-
-
-def test_a_mass_scale_scales_the_speeds_acceleration_and_nothing_else():
-    from nhswim.cfd.immersed.ibm import BodyLoad
-
-    full, _ = build_slotcar(slotcar_config("case4", resolution="C0"))
-    light, _ = build_slotcar(slotcar_config("case4", resolution="C0", mass_scale=0.25))
-    load = BodyLoad(-0.002, 0.001, 0.0005, (0.0, 0.0), 0.0)
-    a_full, a_light = full.flow.accelerations(load), light.flow.accelerations(load)
-    assert a_light[0] == pytest.approx(4.0 * a_full[0], rel=1e-14)  # dU/dt = -F_x / (s m)
-    assert a_light[1] == a_full[1]  # the head's turning keeps its inertia
-    assert full.geometry.mass == pytest.approx(0.068, rel=1e-12)
-    for bad in (0.0, -0.5, 1.5, math.nan, True, "0.5"):
-        with pytest.raises(ValueError, match=r"^mass_scale = .* not in the allowed range \(0, 1\]"):
-            slotcar_config("case4", mass_scale=bad)

@@ -84,7 +84,6 @@ SLOTCAR_DEFAULTS: dict = {
     "forcing": "diffuse",  # the fin's immersed-boundary forcing: "diffuse" or "sharp"
     "cfl": 0.5,
     "fin_thickness": 0.12,
-    "mass_scale": 1.0,  # the swimmer's mass in the inflow equation over the true one
     "nu": None,  # None: the Reynolds group's viscosity from Table 2
 }
 
@@ -158,9 +157,7 @@ def slotcar_config(
         ``[1, 8]``), ``coupling``, ``initial_speed``, ``force_tol``, ``speed_tol``,
         ``limit_tol``, ``fit_periods``, ``steady_periods``, ``min_periods``,
         ``ib_width``, ``forcing``
-        (``"diffuse"`` or ``"sharp"``), ``cfl``, ``fin_thickness``,
-        ``mass_scale`` (the mass that sets ``dU/dt`` over the slot car's, in
-        ``(0, 1]``: a lighter swimmer approaches its speed sooner), ``nu``),
+        (``"diffuse"`` or ``"sharp"``), ``cfl``, ``fin_thickness``, ``nu``),
         plus the solver options ``dt``, ``fourier``, ``cfl_max``,
         ``pressure_solver``; ``None`` values are ignored.
 
@@ -257,7 +254,6 @@ def slotcar_config(
         ("speed_tol", 0.0, 1.0),
         ("limit_tol", 0.0, 1.0),
         ("fin_thickness", 0.0, 0.5),
-        ("mass_scale", 0.0, 1.0),
         ("ib_width", 0.5, 4.0),
         ("cfl", 0.0, 1.0),
     ):
@@ -339,7 +335,6 @@ class SlotCarCase(Stepper):
             fin_length=r["fin_length"],
             fin_leading_edge=r["fin_leading_edge"],
             fin_thickness=float(cfg["fin_thickness"]),
-            mass=SlotCarGeometry.mass * float(cfg.get("mass_scale", 1.0)),
         )
         scale = float(cfg.get("domain_scale", 1.0))
         if scale == 1.0:
