@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from nhswim.integrate import simulate_chain
 from nhswim.model import ChainModel, ChainSpec, Fin, Joint, Link, LinkDrag
 from nhswim.steady import chain_orbit, optimal_gait
 
@@ -170,3 +171,19 @@ def test_a_turning_run_has_the_mean_thrust_of_its_orbit():
     # integrated like the orbit's (not by the periodic rectangle rule) it agrees
     assert e.mean_thrust == pytest.approx(ref.mean_thrust, rel=1e-6)
     assert e.mean_input_power == pytest.approx(ref.mean_input_power, rel=1e-8)
+
+
+def test_a_free_head_with_a_world_x_drag_has_the_periodic_stroke_a_long_run_reaches():
+    # the drag along the world x axis breaks the rotation invariance: the steady
+    # stroke does not turn, and its heading is whatever the dynamics choose
+    model = ChainModel(spec(head="free"))
+    orbit = chain_orbit(model, elements=24)
+    assert abs(orbit.heading_change) < 1e-15 and orbit.floquet_multipliers.size == 3
+    run = simulate_chain(model, periods=300, rtol=1e-10, atol=1e-12)
+    assert run.steady and abs(run.turning_rate) < 1e-8
+    X0 = orbit.problem.unpack(orbit.w)[0][:, 0]
+    end = run.frame.iloc[-1]  # t = 300 T, the stroke's phase zero
+    for i, name in enumerate(orbit.problem.names):
+        assert X0[i] == pytest.approx(end[name], abs=1e-6), name
+    assert X0[orbit.problem.i_theta] == pytest.approx(-1.5292, abs=1e-3)  # far from zero
+    assert orbit.mean_speed == pytest.approx(run.mean_speed, rel=1e-6)

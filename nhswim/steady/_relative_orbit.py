@@ -159,6 +159,7 @@ class ChainOrbitProblem:
         c = self.core
         self.elements, self.scheme, self.keep, self.names = c.elements, c.scheme, c.keep, c.names
         self.free, self.nr, self.n, self.weights = c.free, c.nr, c.n, c.weights
+        self.world_x = c.world_x
         self.i_theta, self.i_vel = c.i_theta, c.i_vel
         self.w = c.w
         self._p = ca.DM(self.parameters)
@@ -236,6 +237,9 @@ class ChainCollocation:
         self.keep = [i for i, n in enumerate(names) if n not in ("x", "y")]
         self.names = tuple(names[i] for i in self.keep)
         self.free = model.head == "free"
+        # a drag along the world x axis breaks the rotation invariance: the
+        # stroke is then periodic (Delta = 0) with the start heading free
+        self.world_x = self.free and any(d.direction == "x" for d in model.spec.drags)
         nr = self.nr = len(self.keep)
         c = model._compiled
         z, rate, t, g, par = c.z, c.rate, c.t, c.g, c.p
@@ -279,7 +283,9 @@ class ChainCollocation:
             ]
         )
         res = ca.vertcat(coll, cont)[order.tolist()]
-        if self.free:
+        if self.world_x:
+            res = ca.vertcat(res, W[n - 1])  # no turning: Delta = 0, the heading free
+        elif self.free:
             res = ca.vertcat(res, W[self.i_theta])  # gauge: heading zero at the stroke's start
         self.w, self.p, self.g = W, Pv, res
         self.n = n
@@ -339,7 +345,9 @@ class ChainCollocation:
         t = frame["t"].to_numpy() - frame["t"].iloc[0]
         cols = {n: frame[n].to_numpy().copy() for n in self.names}
         delta = []
-        if self.free:
+        if self.world_x:
+            delta = [0.0]
+        elif self.free:
             th0 = cols["theta"][0]
             c, s = math.cos(th0), math.sin(th0)
             xd, yd = frame["x_dot"].to_numpy(), frame["y_dot"].to_numpy()
@@ -400,13 +408,16 @@ class ChainOrbit:
     mean_speed : float
         Its magnitude, m/s.
     heading_change : float
-        ``Delta``, rad per stroke (zero for a slot head).
+        ``Delta``, rad per stroke (zero for a slot head, and for a free head
+        with a drag along the world x axis, whose stroke is periodic, its
+        start heading an unknown and its velocity in the world frame).
     turning_rate : float
         ``Delta / T``, rad/s.
     efficiency : Efficiency
         Power, thrust, Froude efficiency, cost of transport, fin forces.
     floquet_multipliers : numpy.ndarray
-        Of the reduced stroke map (the trivial rotation multiplier removed).
+        Of the reduced stroke map (the trivial rotation multiplier removed
+        where the equations are rotation invariant).
     stable : bool
     residual : float
         Largest residual of the collocation equations at the returned
@@ -586,7 +597,7 @@ def make_chain_orbit(prob, w, g, status="", iters=0, elapsed=0.0, residual=math.
 
 def _multipliers(prob: ChainOrbitProblem, w, g, delta: float, z0) -> np.ndarray:
     M = prob.monodromy(w, g)
-    if not prob.free:
+    if not prob.free or prob.world_x:  # a periodic orbit: no rotation to factor out
         return np.linalg.eigvals(M)
     nr = prob.nr
     # the stroke map followed by the inverse rotation, linearised
