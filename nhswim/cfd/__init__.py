@@ -162,7 +162,7 @@ _EXPORTS: dict[str, str] = {
     "read_series": "nhswim.cfd.runs.run",
     "resume": "nhswim.cfd.runs.run",
     "run_case": "nhswim.cfd.runs.run",
-    "run_status": "nhswim.cfd.runs.run",
+    "run_status": "nhswim.cfd.runs.status",
     # runs.stepper
     "Stepper": "nhswim.cfd.runs.stepper",
     # runs._snapshots

@@ -187,7 +187,8 @@ def test_taylor_green_on_both_backends(restore_backend, box):
 
 @needs_numba
 def test_resume_is_bit_identical_on_the_numba_backend(tmp_path, restore_backend):
-    from nhswim.cfd.runs.run import _load_checkpoint, read_series, resume, run_case
+    from nhswim.cfd.runs._checkpoint import load_checkpoint as _load_checkpoint
+    from nhswim.cfd.runs.run import read_series, resume, run_case
 
     backend.set_backend("numba")
     opts = {"resolution": "C0", "max_periods": 2, "checkpoint_every": 1000, "progress": False}

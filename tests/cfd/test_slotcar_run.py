@@ -61,7 +61,8 @@ def test_two_periods_on_the_tiniest_grid_and_the_state_round_trip():
 
 
 def test_run_folder_resume_is_bit_identical(tmp_path):
-    from nhswim.cfd.runs.run import _load_checkpoint, read_series, resume, run_case, run_status
+    from nhswim.cfd.runs._checkpoint import load_checkpoint as _load_checkpoint
+    from nhswim.cfd.runs.run import read_series, resume, run_case, run_status
 
     opts = {"resolution": "C0", "max_periods": 2, "checkpoint_every": 1000, "progress": False}
     run_case("case4", tmp_path / "a", max_steps=40, **opts)
@@ -134,7 +135,8 @@ def test_cli_runs_a_table2_case_and_reports_swim_numbers(tmp_path, capsys):
 
 
 def test_subiterated_slot_car_resumes_bit_identically_and_agrees_with_explicit(tmp_path):
-    from nhswim.cfd.runs.run import _load_checkpoint, read_series, resume, run_case
+    from nhswim.cfd.runs._checkpoint import load_checkpoint as _load_checkpoint
+    from nhswim.cfd.runs.run import read_series, resume, run_case
 
     opts = {
         "resolution": "C0",

@@ -8,14 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from nhswim.cfd.runs._checkpoint import load_checkpoint as _load_checkpoint
+from nhswim.cfd.runs._warm import warm_start as _warm_start
 from nhswim.cfd.runs.cases import build_case
-from nhswim.cfd.runs.run import (
-    _load_checkpoint,
-    _warm_start,
-    read_series,
-    resume,
-    run_case,
-)
+from nhswim.cfd.runs.run import read_series, resume, run_case
 from nhswim.cfd.slotcar.case import period_step
 
 OPTS = {"resolution": "C0", "progress": False}

@@ -26,6 +26,7 @@ from nhswim.cfd.flow.solver import FlowState, Solver
 from nhswim.cfd.immersed.config import ImmersedCase, body_from_config
 from nhswim.cfd.immersed.coupling import ImmersedFlow
 from nhswim.cfd.runs import run as run_module
+from nhswim.cfd.runs._checkpoint import load_checkpoint
 from nhswim.cfd.runs.cases import build_case, case_config
 from nhswim.cfd.runs.run import resume, run_case, run_status, write_snapshot
 from nhswim.cfd.runs.stepper import Stepper
@@ -264,7 +265,7 @@ def test_run_loop_uses_the_protocol(tmp_path, counting):
         "rows": 3
     }
     # its state_dict is the checkpoint's extra state, handed back by load_state on resume
-    assert run_module._load_checkpoint(folder)[2] == {"count": 3}
+    assert load_checkpoint(folder)[2] == {"count": 3}
     res = resume(folder, progress=False)
     assert counting[-1].loaded == {"count": 3}
     assert res["state"] == "steady" and res["step"] == 3  # already finished: no step
@@ -275,7 +276,7 @@ def test_bare_solver_checkpoint_has_no_extra_state_and_a_stateful_stepper_refuse
 ):
     folder = tmp_path / "r"
     run_case("taylor-green", folder, n=16, nu=0.1, t_end=0.5, max_steps=2, progress=False)
-    assert run_module._load_checkpoint(folder)[2] is None  # a bare solver: nothing extra
+    assert load_checkpoint(folder)[2] is None  # a bare solver: nothing extra
     monkeypatch.setattr(
         run_module, "build_case", lambda cfg: (CountingStepper(build_case(cfg)[0], 99), None)
     )

@@ -10,8 +10,9 @@ the pointer ``latest.json``.  Every file but the series (appended
 to) is moved into place with :func:`os.replace`; a resumed run continues
 bit-identically.  While a process runs the folder it holds ``run.lock``.
 The run loop and its stop signals live in ``_loop``, the series in
-``_series``, the lock in ``_lock``, snapshot writing in ``_snapshots`` and the
-fault rules in ``_runfolder``.
+``_series``, the lock in ``_lock``, snapshot writing in ``_snapshots``, the
+fault rules in ``_runfolder``, checkpoint reading in ``_checkpoint``, warm
+starts in ``_warm`` and :func:`run_status` in ``status``.
 
 The run folder, the snapshot files and the handling of killed runs, bad
 checkpoints and edited configurations are described in the CFD
@@ -20,18 +21,11 @@ documentation, page ``running``.
 
 from __future__ import annotations
 
-import copy
-import dataclasses
-import hashlib
-import io
 import json
-import math
 import os
 import sys
 from pathlib import Path
-from typing import Any
 
-import numpy as np
 import pandas as pd
 
 from nhswim._files import remove_temporaries
@@ -39,11 +33,14 @@ from nhswim.cfd.errors import CheckpointError
 from nhswim.cfd.flow.solver import FlowState
 from nhswim.cfd.runs import _runfolder as _rf
 from nhswim.cfd.runs import _series
-from nhswim.cfd.runs._lock import RunLock, lock_holder
+from nhswim.cfd.runs._checkpoint import load_verified
+from nhswim.cfd.runs._lock import RunLock
 from nhswim.cfd.runs._loop import StopSignals, loop, save_checkpoint
 from nhswim.cfd.runs._snapshots import write_snapshot
+from nhswim.cfd.runs._warm import warm_start as warm_start_state
 from nhswim.cfd.runs.cases import build_case, case_config
-from nhswim.cfd.slotcar.cases import SLOTCAR_CASES, slotcar_case
+from nhswim.cfd.runs.status import run_status
+from nhswim.cfd.slotcar.cases import SLOTCAR_CASES
 
 __all__ = ["run_case", "resume", "run_status", "read_series", "write_snapshot", "RUN_DEFAULTS"]
 
@@ -118,38 +115,6 @@ def _require_pyarrow() -> None:
             "series_parquet = True needs pyarrow, which is not installed "
             "(pip install pyarrow); series.csv is always written"
         ) from None
-
-
-# ---- checkpoints -------------------------------------------------------------
-def _load_checkpoint(folder: Path) -> tuple[FlowState, dict, dict | None]:
-    """State, configuration and body state of the newest checkpoint that verifies."""
-    return _load_verified(folder)[:3]
-
-
-def _load_verified(folder: Path) -> tuple[FlowState, dict, dict | None, dict]:
-    """The newest checkpoint that verifies (the module ``nhswim.cfd.runs._runfolder``)."""
-    found = _rf.find_checkpoint(folder)
-    path = found["path"]
-    try:
-        with np.load(io.BytesIO(found["data"]), allow_pickle=False) as z:
-            scal = json.loads(str(z["scalars"]))
-            cfg = json.loads(str(z["config"]))
-            arrs = {k: np.array(z[k]) for k in FlowState.ARRAYS if k in z.files}
-            bodies = json.loads(str(z["bodies"])) if "bodies" in z.files else None
-    except (OSError, ValueError, KeyError) as exc:  # checksum right, content not a checkpoint
-        raise CheckpointError(f"checkpoint {path} cannot be read ({exc})") from None
-    # the arrays as stored: u, v, p, and the histories that were not None (None if absent)
-    fields: dict[str, Any] = {k: arrs.get(k) for k in FlowState.ARRAYS}
-    s = FlowState(
-        **fields,
-        t=float(scal["t"]),
-        step=int(scal["step"]),
-        dt_prev=float(scal["dt_prev"]),
-        inflow=float(scal["inflow"]),
-    )
-    if s.step != found["step"]:
-        raise CheckpointError(f"checkpoint {path} holds step {s.step}, not the step its name says")
-    return s, cfg, bodies, found
 
 
 # ---- snapshots and series ------------------------------------------------------
@@ -328,7 +293,9 @@ def run_case(
         ):
             raise ValueError(f"warm_speed = {warm_speed!r} is not in the allowed range (0, 10]")
     warm = (
-        None if warm_start is None else _warm_start(Path(warm_start), folder, cfg, speed=warm_speed)
+        None
+        if warm_start is None
+        else warm_start_state(Path(warm_start), folder, cfg, speed=warm_speed)
     )
     if warm is not None:
         cfg["warm_start"] = warm[2]
@@ -375,78 +342,6 @@ def run_case(
                 s = warm[0]
                 solver.load_state(warm[1])
             return loop(folder, cfg, solver, s, progress, status, stop, None)
-
-
-def _warm_start(
-    source: Path, folder: Path, cfg: dict, speed: float | None = None
-) -> tuple[FlowState, dict, dict]:
-    """Flow state, body state and record of a warm start from the run folder ``source``.
-
-    The state is that of ``source``'s newest verified checkpoint, which must
-    lie at the end of one of its stroke periods, with the clock set to
-    ``t = 0`` and no completed periods; refusals are :class:`ValueError`.
-    With ``speed`` the body starts at that speed and the flow is shifted by
-    the difference (histories dropped).
-    """
-    name = f"warm_start = {str(source)!r}"
-    if cfg["case"] not in SLOTCAR_CASES:
-        raise ValueError(f"{name}: a warm start applies to slot-car cases, not {cfg['case']!r}")
-    if not source.is_dir():
-        raise ValueError(f"{name} is not a run folder")
-    if folder.exists() and source.resolve() == folder.resolve():
-        raise ValueError(f"{name} is the run folder itself; the new run needs its own folder")
-    s, src, bodies, found = _load_verified(source)
-    if src.get("case") not in SLOTCAR_CASES or bodies is None or "flow" not in bodies:
-        raise ValueError(f"{name} is not a slot-car run folder (its case is {src.get('case')!r})")
-    if src.get("resolution") != cfg["resolution"]:
-        raise ValueError(
-            f"{name} is at resolution {src.get('resolution')!r}, the new run at "
-            f"{cfg['resolution']!r}; a warm start needs the same grid (no interpolation "
-            "between grids)"
-        )
-    if float(src.get("domain_scale", 1.0)) != float(cfg.get("domain_scale", 1.0)):
-        raise ValueError(
-            f"{name} has domain_scale {src.get('domain_scale', 1.0)!r}, the new run "
-            f"{cfg.get('domain_scale', 1.0)!r}; a warm start needs the same grid (no "
-            "interpolation between grids)"
-        )
-    period = float(slotcar_case(src["case"])["period"])
-    periods = s.t / period
-    if round(periods) < 1 or abs(periods - round(periods)) > 1e-6:
-        raise ValueError(
-            f"{name}: its checkpoint {found['path'].name} is at t = {s.t:.9g}, "
-            f"{periods:.6f} periods of T = {period:g}, not at the end of a period; "
-            f"continue it to one (nhswim cfd resume {source} --t-end "
-            f"{max(1, math.ceil(periods)) * period:g}) and start from it then"
-        )
-    flow = copy.deepcopy(bodies["flow"])
-    flow["rotation"]["t"] = 0.0  # the new run's clock
-    if flow.get("load") is not None:
-        flow["load"][3] = 0.0
-    body = {"flow": flow, "periods": [], "samples": []}
-    state = dataclasses.replace(s, t=0.0, step=0)
-    u_source = float(flow["rotation"]["speed"])
-    if speed is not None and float(speed) != u_source:
-        # seen from the body, a change of swimming speed is a uniform change of
-        # the oncoming flow: u + dU everywhere (divergence-free, the new inflow);
-        # the convection histories belong to the old field
-        du = float(speed) - u_source
-        flow["rotation"]["speed"] = float(speed)
-        state = dataclasses.replace(
-            state, u=state.u + du, inflow=float(speed), hu_prev=None, hv_prev=None, dt_prev=0.0
-        )
-    record = {
-        "folder": str(source.resolve()),
-        "case": src["case"],
-        "file": found["path"].name,
-        "step": s.step,
-        "t": s.t,
-        "periods": int(round(periods)),
-        "U": u_source,
-        "U_start": float(flow["rotation"]["speed"]),
-        "sha256": hashlib.sha256(found["data"]).hexdigest(),
-    }
-    return state, body, record
 
 
 def _holds_a_run(folder: Path, case: str) -> str:
@@ -569,7 +464,7 @@ def resume(
         _note_takeover(lock)
         remove_temporaries(folder)
         try:
-            s, ck_cfg, body_state, found = _load_verified(folder)
+            s, ck_cfg, body_state, found = load_verified(folder)
         except CheckpointError as exc:
             raise CheckpointError(f"{exc}; {_start_again(folder)}") from None
         _rf.config_edits(folder, st, ck_cfg)
@@ -630,149 +525,3 @@ def _start_again(folder: Path) -> str:
     except (OSError, ValueError, AttributeError):
         case = "CASE"
     return f"to start the run again (discarding it): nhswim cfd run {case} {folder} ... --overwrite"
-
-
-def run_status(folder: str | os.PathLike) -> dict:
-    """Summary of a run folder: state, step, time, last integral quantities, checkpoint.
-
-    A status that says ``running`` is checked against its process and
-    heartbeat (see the module docstring): when the process is
-    gone (on this host) or the heartbeat is older than ``stale_after_s`` (on
-    another host), ``state`` is ``interrupted``, ``recorded_state`` is
-    ``running`` and ``interrupted`` says why; ``liveness`` carries the
-    reason and the heartbeat's age either way.  For any state but
-    ``running`` and ``finished``, ``resume_from`` names the checkpoint a
-    :func:`resume` would start from (the newest that verifies) and
-    ``steps_to_redo``, the steps since it.  ``config_edited`` lists the
-    fields in which ``config.json`` differs from the run's record of it
-    (a resume refuses them); ``checkpoint_problem``, ``status_problem``
-    and ``series_problem`` say what is wrong with ``latest.json``,
-    ``status.json`` or ``series.csv`` (a partial or bad row: ``last`` is
-    then the last good row).  ``lock`` describes the folder's lock while
-    one exists: its holder and whether it is ``held`` (a live process)
-    or stale.  A status copied with its folder from another one (a copy of
-    a running run) is not taken for a live run.
-
-    Parameters
-    ----------
-    folder : path
-        The run folder.
-
-    Returns
-    -------
-    dict
-        ``folder``, ``config`` (``config.json``), the fields of
-        ``status.json`` (``state``, ``step``, ``t``, ``process``,
-        heartbeat...), ``checkpoint`` (file, step, time and SHA-256 of the
-        newest), ``last`` (the last row of the series), ``snapshots`` (their
-        number), and the entries above where they apply; for a slot car,
-        ``swim_summary``.
-
-    Raises
-    ------
-    ValueError
-        If the folder holds no run or its ``config.json`` is not JSON.
-
-    See Also
-    --------
-    nhswim.cfd.run_case : Start a run.
-    nhswim.cfd.resume : Continue it.
-    nhswim.cfd.read_series : The whole time series.
-
-    Examples
-    --------
-    A run stopped by ``max_steps`` after two steps can be resumed from the
-    checkpoint of step 2, with no steps to redo:
-
-    >>> import tempfile
-    >>> from pathlib import Path
-    >>> from nhswim.cfd import run_case, run_status
-    >>> with tempfile.TemporaryDirectory() as tmp:
-    ...     folder = Path(tmp) / "tg"
-    ...     _ = run_case("taylor-green", folder, n=16, nu=0.1, t_end=0.5,
-    ...                  series_every=1, max_steps=2, progress=False)
-    ...     st = run_status(folder)
-    >>> st["state"], st["step"], st["checkpoint"]["step"], st["snapshots"]
-    ('stopped', 2, 2, 0)
-    >>> st["resume_from"]["file"], st["resume_from"]["steps_to_redo"]
-    ('chk_00000002.npz', 0)
-    >>> round(st["last"]["t"], 4), st["config"]["n"]
-    (0.2973, 16)
-    """
-    folder = Path(folder)
-    if not (folder / "config.json").exists():
-        raise ValueError(f"folder = {str(folder)!r} holds no run (no config.json)")
-    try:
-        config = json.loads((folder / "config.json").read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{folder / 'config.json'} cannot be read as JSON ({exc})") from None
-    out = {"folder": str(folder), "config": config}
-    st, problem = _rf.read_status(folder)
-    if problem:
-        out["status_problem"] = problem
-    if st is not None:
-        record = st.pop("config", None)
-        out.update(st)
-        if isinstance(record, dict) and isinstance(config, dict):
-            edited = _rf.differing(record, config)
-            if edited:
-                out["config_edited"] = edited
-        if st.get("state") in _rf.LIVE_STATES:
-            live = _rf.liveness(st, folder=folder)
-            out["liveness"] = live
-            if live["alive"] is False:
-                out.update(
-                    state="interrupted", recorded_state=st["state"], interrupted=live["reason"]
-                )
-    try:
-        meta, ptr_problem = _rf.read_pointer(folder)
-    except CheckpointError as exc:
-        meta, ptr_problem = None, str(exc)
-    if meta is not None:
-        out["checkpoint"] = {k: meta.get(k) for k in ("file", "step", "t", "sha256")}
-    elif (folder / "checkpoints").exists():
-        out["checkpoint_problem"] = ptr_problem
-    if out.get("state") not in ("running", "finished", "steady") or ptr_problem:
-        try:
-            found = _rf.find_checkpoint(folder)
-        except CheckpointError as exc:
-            out["resume_from"] = {"error": str(exc)}
-        else:
-            out["resume_from"] = {
-                "file": found["path"].name,
-                "step": found["step"],
-                "passed_over": [r["reason"] for r in found["rejected"]],
-            }
-            step = out.get("step")
-            if isinstance(step, int) and found["step"] > step:
-                # killed between a checkpoint and the status write after it (and
-                # perhaps before latest.json named it: then its time is not known here)
-                out["step"] = found["step"]
-                if meta is not None and meta["file"] == found["path"].name:
-                    out["t"] = meta.get("t")
-            if isinstance(out.get("step"), int):
-                out["resume_from"]["steps_to_redo"] = max(0, out["step"] - found["step"])
-    lock = lock_holder(folder)
-    if lock is not None:
-        out["lock"] = lock
-    df = None
-    if (folder / "series.csv").exists():
-        sc = _series.scan(folder / "series.csv")
-        if sc.problem():
-            out["series_problem"] = sc.problem()
-        df = _series.read_series(folder, strict=False)
-        if len(df):
-            out["last"] = {
-                k: (v.item() if hasattr(v, "item") else v) for k, v in df.iloc[-1].to_dict().items()
-            }
-    out["snapshots"] = len(list((folder / "snapshots").glob("*.nc")))
-    done = out.get("state") in ("steady", "finished")
-    if done and (folder / "swim.json").exists():
-        out["swim_summary"] = json.loads((folder / "swim.json").read_text())
-    elif out["config"].get("case") in SLOTCAR_CASES and df is not None and len(df):
-        # a run in progress (or resumed after an earlier end): analyse its series as it is
-        from nhswim.cfd.slotcar.case import analyse_series
-
-        res = analyse_series(out["config"], df)
-        out["swim_summary"] = {k: v for k, v in res.items() if k not in ("periods", "phase", "aoa")}
-    return out
