@@ -188,18 +188,28 @@ def test_bad_input_is_named(three_link, kwargs, error, match):
         harmonic_balance(three_link, **args)
 
 
+def test_a_free_head_with_a_world_x_drag_balances_to_its_periodic_orbit():
+    # no rotation invariance: the stroke does not turn, its start heading is free
+    world_x = ChainSpec(
+        links=[Link(0.667, 5.0, 1.25), Link(0.1665, 0.2, 0.002), Link(0.1665)],
+        joints=[Joint(amplitude=0.2), Joint(amplitude=0.2, phase=-1.0)],
+        fins=[Fin(2)],
+        drags=[LinkDrag(0, 1.0, 1.5, "x", rotational=0.3), LinkDrag(1, 0.8, 1, "axial")],
+        head="free",
+    )
+    model = ChainModel(world_x)
+    orbit = chain_orbit(model)
+    errors = []
+    for H in (2, 4, 12):
+        hb = harmonic_balance(model, H)
+        assert abs(hb.heading_change) < 1e-15
+        errors.append(abs(hb.mean_speed - orbit.mean_speed) / orbit.mean_speed)
+    assert errors[0] > 10 * errors[1] and errors[2] < 1e-8, errors
+
+
 def test_chains_the_balance_does_not_cover_are_refused():
     with pytest.raises(ValueError, match="has no driven joint, so no stroke"):
         harmonic_balance(ChainModel(load_swimmer("sleigh")), 2)
-    world_x = ChainSpec(
-        links=[Link(0.667, 5.0, 1.25), Link(0.333, 0.1, 0.002)],
-        joints=[Joint(amplitude=0.3)],
-        fins=[Fin(1)],
-        drags=[LinkDrag(0, 1.0, 1.5, "x")],
-        head="free",
-    )
-    with pytest.raises(ValueError, match="breaks the rotation invariance"):
-        harmonic_balance(ChainModel(world_x), 2)
     other = harmonic_balance(turning(), 2)
     with pytest.raises(ValueError, match="^initial: a balance of another swimmer"):
         harmonic_balance(MODELS["three-link"](), 2, initial=other)

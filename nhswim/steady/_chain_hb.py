@@ -86,6 +86,9 @@ class ChainReduced:
         self.keep = [i for i, n in enumerate(names) if n not in ("x", "y")]
         self.names = tuple(names[i] for i in self.keep)
         self.free = model.head == "free"
+        # a drag along the world x axis breaks the rotation invariance: the stroke
+        # is then periodic (Delta = 0) in the world frame, its start heading free
+        self.world_x = self.free and any(d.direction == "x" for d in model.spec.drags)
         nr = self.nr = len(self.keep)
         c = model._compiled
         zr = ca.SX.sym("zr", nr)
@@ -116,7 +119,7 @@ class ChainReduced:
     def rotated(self, Z: np.ndarray, t: np.ndarray, alpha: np.ndarray, pvec) -> np.ndarray:
         """``g_alpha`` applied to the states ``Z`` (``nr x m``) at times ``t``, per column."""
         Z = np.array(Z, float, copy=True)
-        if not self.free:
+        if not self.free or self.world_x:
             return Z
         g, p = pvec[: self.n_gait], pvec[self.n_gait :]
         m = t.size
@@ -180,7 +183,9 @@ def _build(red: ChainReduced, H: int, N: int) -> _System:
         V = red.velocity.map(N)(Z, t, G, Par)
         r = r + (x[n - 1] / T) * red.generator(Z, V)
     R = ca.vec(ca.mtimes(ca.DM(P), r.T))  # state-major, as the unknowns
-    if red.free:
+    if red.world_x:
+        R = ca.vertcat(R, x[n - 1])  # no turning: Delta = 0, the start heading free
+    elif red.free:
         # gauge: zeta_theta(0) = mean + sum of the cosine coefficients = 0
         start = red.i_theta * m
         R = ca.vertcat(R, x[start] + ca.sum1(x[start + 1 : start + m : 2]))
@@ -258,7 +263,9 @@ def coefficients_from_samples(
     n = Z.shape[1]
     s = np.arange(n) / n
     Z = np.asarray(Z, float)
-    if red.free:
+    if red.world_x:
+        delta = 0.0
+    elif red.free:
         # the stroke's start frame, then the co-rotating frame: zeta = g_{-alpha} z
         alpha = Z[red.i_theta, 0] + delta * s
         Z = red.rotated(Z, s * T, -alpha, pvec)
@@ -329,14 +336,6 @@ def check_balanceable(model: ChainModel) -> None:
             "motion is autonomous and has no phase or period to balance (harmonic balance "
             "needs a driven joint)"
         )
-    if model.head == "free":
-        world = [i for i, d in enumerate(model.spec.drags) if d.direction == "x"]
-        if world:
-            raise ValueError(
-                f"model: drags[{world[0]}] acts along the world x axis on a free head, which "
-                "breaks the rotation invariance that the relative periodic stroke needs "
-                "(use direction='axial', or a slot head)"
-            )
 
 
 # ----------------------------------------------------------------------------- solve
