@@ -43,13 +43,20 @@ def period_means(folder) -> np.ndarray:
 
 
 def collect(name: str, below, above) -> Path:
-    """Write ``bracket_<name>.csv`` from the two run folders."""
+    """Write ``bracket_<name>.csv`` from the two run folders.
+
+    Every complete period of each run; the shorter run's column is empty past
+    its end (two runs started at different times).
+    """
     lo, hi = period_means(below), period_means(above)
-    n = min(len(lo), len(hi))
+    n = max(len(lo), len(hi))
+
+    def padded(u):
+        return np.concatenate([u, np.full(n - len(u), np.nan)])
+
     out = DATA / f"bracket_{name}.csv"
-    pd.DataFrame({"period": np.arange(n), "U_below": lo[:n], "U_above": hi[:n]}).to_csv(
-        out, index=False, float_format="%.8g"
-    )
+    frame = pd.DataFrame({"period": np.arange(n), "U_below": padded(lo), "U_above": padded(hi)})
+    frame.to_csv(out, index=False, float_format="%.8g")
     return out
 
 
@@ -59,14 +66,15 @@ def analyse(t: pd.DataFrame, *, tol: float = 5e-3, min_periods: int = 20) -> dic
     A run alone stops at the first period from ``min_periods`` on whose
     fitted bound (:func:`nhswim.cfd.speed_limit`, 20 periods) is within
     ``tol``; the per-period speed and force tests of the full rule are left
-    out, so this is the earliest it could stop.
+    out, so this is the earliest it could stop.  ``U_s`` and ``bound`` come
+    from each run's last period mean (one run may have run longer).
     """
     t = t.copy()
     mid = 0.5 * (t["U_below"] + t["U_above"])
     t["gap"] = (t["U_above"] - t["U_below"]) / mid
     stops = {}
     for side in ("U_below", "U_above"):
-        u = t[side].to_numpy(float)
+        u = t[side].dropna().to_numpy(float)
         stop = None
         for k in range(min_periods, len(u) + 1):
             fit = speed_limit(u[:k], fit_periods=20)
@@ -76,13 +84,13 @@ def analyse(t: pd.DataFrame, *, tol: float = 5e-3, min_periods: int = 20) -> dic
         stops[side] = stop
     closed = t.index[t["gap"].abs() <= tol]
     first = int(t.loc[closed[0], "period"]) if len(closed) else None
-    last = t.iloc[-1]
+    lo, hi = float(t["U_below"].dropna().iloc[-1]), float(t["U_above"].dropna().iloc[-1])
     return {
         "table": t,
         "one_run_stops": stops,
         "closed_at": first,
-        "U_s": float(0.5 * (last["U_below"] + last["U_above"])),
-        "bound": float(0.5 * abs(last["gap"])),
+        "U_s": 0.5 * (lo + hi),
+        "bound": abs(hi - lo) / (lo + hi),
     }
 
 

@@ -17,7 +17,7 @@ rewrites it from run folders (``nhswim cfd run case2 --resolution reference
 --forcing sharp RUNDIR``, and so on), and a folder of the same case and grid
 with ``--domain-scale`` is a row of the domain study; ``--bracket BELOW
 ABOVE`` adds a row from a run from below and one from above (the mid-point
-of their last common period, with half their gap as the bound).
+of their last period means, with half their gap as the bound).
 
 Writes ``grid_convergence.csv`` (the rows), ``grid_convergence_gci.csv``
 (order, extrapolation and index per case and quantity),
@@ -105,9 +105,12 @@ def collect(folders) -> pd.DataFrame:
 def collect_bracket(below, above) -> dict:
     """One row from a run from below and one from above (:func:`nhswim.cfd.bracket_speed`).
 
-    The speed is the mid-point of their last common period's means and the
+    The speed is the mid-point of the two runs' last period means and the
     bound half their relative gap; the amplitudes and the zero point are the
-    two runs' means.
+    two runs' means.  The runs need not have run as long (two runs started
+    at different times from different sources): while the one from below
+    still rises and the one from above still falls, each one's latest mean
+    bounds the limit on its side.
     """
     rows = collect([below, above])
     u = [
@@ -115,7 +118,7 @@ def collect_bracket(below, above) -> dict:
         for folder in (below, above)
     ]
     n = min(len(u[0]), len(u[1]))
-    lo, hi = float(u[0][n - 1]), float(u[1][n - 1])
+    lo, hi = float(u[0][-1]), float(u[1][-1])
     row = rows.iloc[0].to_dict()
     mid = 0.5 * (lo + hi)
     row.update(

@@ -20,7 +20,7 @@ committed run summaries:
 * ``validation_table2s.csv``: ``U_s``, ``Re_L`` and ``St`` in both conventions
   beside the paper's R2 row (a short form of the Table 2 study's own CSV);
 * ``validation_resolutions.csv``: Cases 2 and 4 compared at every resolution
-  whose run summary is committed (coarse, medium, fine);
+  whose run summary is committed (coarse, medium, fine, reference);
 * ``validation_fine.csv`` and ``validation_fits_fine.csv``: every case
   compared at ``fine``, and the Re-St exponents from the ``fine`` runs.
 
@@ -147,7 +147,7 @@ def by_resolution(summaries: Path = SUMMARIES) -> pd.DataFrame:
 
     parts = []
     for case in CONVERGENCE_CASES:
-        for res in ("coarse", "medium", "fine"):
+        for res in ("coarse", "medium", "fine", "reference"):
             runs, _ = load_summaries(summaries, res, [case])
             if runs:
                 parts.append(validate(list(runs.values()), sensitivity=True))
