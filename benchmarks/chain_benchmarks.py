@@ -218,7 +218,11 @@ def first_orbit_figures() -> dict:
         return time.perf_counter() - t0
 
     # warm the imports and CasADi's plugins on a structure used nowhere else
-    chain_orbit(ChainModel(_structures()["three_link"][0].replace(head="free")), elements=8)
+    # (a free head with the drag along its axis: with the world-x drag of ``three``
+    # a free head has no steady stroke, its sideways speed grows without bound)
+    axial = (LinkDrag(0, 1.0, 1.5, "axial"),)
+    warm = _structures()["three_link"][0].replace(head="free", drags=axial)
+    chain_orbit(ChainModel(warm), elements=8)
     out = {}
     for name, (one, two) in _structures().items():
         out[f"{name}_first_orbit_new_structure_s"] = first(one)
