@@ -112,6 +112,16 @@ class CompiledChain:
 _COMPILED: dict = {}
 
 
+def world_x_on_free_head(model: ChainModel) -> bool:
+    """True for a free head with a drag along the world x axis.
+
+    Such a chain is not invariant under turning the whole swimmer, so its
+    steady stroke is periodic (no heading change) with the start heading
+    free, not a relative periodic orbit.
+    """
+    return model.head == "free" and any(d.direction == "x" for d in model.spec.drags)
+
+
 def compiled_chain(eqs: ChainEquations) -> CompiledChain:
     """The :class:`CompiledChain` of shared equations (built once per structure)."""
     entry = _COMPILED.get(id(eqs))

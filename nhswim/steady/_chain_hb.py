@@ -42,7 +42,7 @@ import numpy as np
 from nhswim._bounds import MAX_HB_SIZE
 from nhswim._checks import check_size, flag, integer, short_repr
 from nhswim._errors import CONVERGED, ConvergenceError
-from nhswim.model._chain_model import ChainModel
+from nhswim.model._chain_model import ChainModel, world_x_on_free_head
 from nhswim.steady._arguments import build_solver, positive_tolerance, real_vector
 from nhswim.steady._arguments import solver_options as solver_options_arg
 from nhswim.steady._chain_hb_result import ChainHarmonicBalanceResult, make_result
@@ -86,9 +86,7 @@ class ChainReduced:
         self.keep = [i for i, n in enumerate(names) if n not in ("x", "y")]
         self.names = tuple(names[i] for i in self.keep)
         self.free = model.head == "free"
-        # a drag along the world x axis breaks the rotation invariance: the stroke
-        # is then periodic (Delta = 0) in the world frame, its start heading free
-        self.world_x = self.free and any(d.direction == "x" for d in model.spec.drags)
+        self.world_x = world_x_on_free_head(model)  # then Delta = 0, the heading free
         nr = self.nr = len(self.keep)
         c = model._compiled
         zr = ca.SX.sym("zr", nr)

@@ -34,7 +34,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from nhswim.model._chain_model import ChainModel
+from nhswim.model._chain_model import ChainModel, world_x_on_free_head
 from nhswim.model._efficiency import Efficiency, stroke_efficiency
 from nhswim.steady._collocation import CollocationScheme
 from nhswim.steady._orbit_problem import square_system_solver
@@ -237,9 +237,7 @@ class ChainCollocation:
         self.keep = [i for i, n in enumerate(names) if n not in ("x", "y")]
         self.names = tuple(names[i] for i in self.keep)
         self.free = model.head == "free"
-        # a drag along the world x axis breaks the rotation invariance: the
-        # stroke is then periodic (Delta = 0) with the start heading free
-        self.world_x = self.free and any(d.direction == "x" for d in model.spec.drags)
+        self.world_x = world_x_on_free_head(model)  # then Delta = 0, the heading free
         nr = self.nr = len(self.keep)
         c = model._compiled
         z, rate, t, g, par = c.z, c.rate, c.t, c.g, c.p
